@@ -29,9 +29,11 @@ struct Fixture {
               threads},
         grid(scene.sim.domain, 2.0 * scene.sim.smoothing_length),
         evaluator(model) {
+    // The sweeps' precondition: the particles in the grid's cell order.
     grid.build(particles.x.data(), particles.y.data(), particles.size());
-    evaluator.gather(particles, grid);
-    evaluator.density_sweep(grid);
+    particles.permute(grid.sorted());
+    grid.build(particles.x.data(), particles.y.data(), particles.size());
+    evaluator.density_sweep(particles, grid);
   }
 };
 
@@ -51,7 +53,7 @@ void BM_NeighborBuild(benchmark::State& state) {
 void BM_DensityPass(benchmark::State& state) {
   Fixture f(state.range(0), static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    f.evaluator.density_sweep(f.grid);
+    f.evaluator.density_sweep(f.particles, f.grid);
     benchmark::ClobberMemory();
   }
   report(state, f.particles.size());
@@ -60,7 +62,7 @@ void BM_DensityPass(benchmark::State& state) {
 void BM_ForcePass(benchmark::State& state) {
   Fixture f(state.range(0), static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    benchmark::DoNotOptimize(f.evaluator.force_sweep(f.grid));
+    benchmark::DoNotOptimize(f.evaluator.force_sweep(f.particles, f.grid));
     benchmark::ClobberMemory();
   }
   report(state, f.particles.size());

@@ -25,7 +25,6 @@ Checkpoint sample() {
   c.scene_name = "sample";
   c.scene_file = "/scenes/sample.toml";
   c.smoothing_length = 0.026;
-  c.reorder_interval = 16;
   Particles& p = c.state.particles;
   p.resize(5);
   for (std::size_t i = 0; i < 5; ++i) {
@@ -78,7 +77,6 @@ TEST(Checkpoint, RoundTripKeepsEveryField) {
   EXPECT_EQ(d.scene_name, c.scene_name);
   EXPECT_EQ(d.scene_file, c.scene_file);
   EXPECT_EQ(d.smoothing_length, c.smoothing_length);
-  EXPECT_EQ(d.reorder_interval, c.reorder_interval);
   const Particles& p = c.state.particles;
   const Particles& q = d.state.particles;
   EXPECT_EQ(q.x, p.x);

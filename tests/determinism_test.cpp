@@ -12,7 +12,6 @@ Particles run(int threads, Integrator integrator, bool viscous) {
   testing::State s = testing::lattice_state(1.0, 1.0, 0.02, testing::several_modes, 0.15);
   s.params.threads = threads;
   s.params.time.integrator = integrator;
-  s.params.reorder_interval = 7;  // reordering must not depend on threads either
   if (viscous) {
     s.params.fluid.viscosity.alpha = 0.5;
     s.params.fluid.density = DensityMethod::continuity;

@@ -17,10 +17,15 @@ Particles run_with_dt(Integrator integrator, DensityMethod method, double dt) {
   s.params.time.integrator = integrator;
   s.params.time.t_end = 0.05;
   s.params.time.cfl = dt * s.params.fluid.sound_speed / s.params.smoothing_length;
-  s.params.reorder_interval = 1 << 30;  // keep memory order fixed to compare arrays directly
   Simulation sim(s.params, s.particles);
   EXPECT_TRUE(testing::run_to_end(sim));
-  return sim.particles();
+  // In id order, so that runs whose memory order (the cell sort) differs compare.
+  Particles p = sim.particles();
+  std::vector<std::uint32_t> by_id(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    by_id[p.id[i]] = static_cast<std::uint32_t>(i);
+  p.permute(by_id);
+  return p;
 }
 
 double max_difference(const Particles& a, const Particles& b) {

@@ -84,6 +84,96 @@ TEST(NeighborGrid, MatchesBruteForceWithPeriodicWrap) {
   }
 }
 
+// The forward half stencil (NeighborGrid::forward_stencil, for the pair-once sweeps) visits
+// every unordered pair within the radius exactly once, with the minimum-image shift, on
+// periodic and closed boxes; and rows of one row group never write the same row.
+TEST(NeighborGrid, ForwardStencilVisitsEachPairOnceAndRowGroupsAreDisjoint) {
+  std::mt19937_64 random(777);
+  struct Case {
+    double width, height, radius;
+    bool periodic_x, periodic_y;
+  };
+  for (const Case c : {Case{1.0, 1.0, 0.1, true, true}, Case{2.0, 0.5, 0.16, true, true},
+                       Case{0.31, 3.0, 0.1, true, true}, Case{1.0, 0.7, 0.1, true, false},
+                       Case{1.0, 1.0, 0.12, false, false}, Case{0.7, 1.0, 0.1, false, true}}) {
+    Domain d;
+    d.width = c.width;
+    d.height = c.height;
+    d.periodic_x = c.periodic_x;
+    d.periodic_y = c.periodic_y;
+    std::uniform_real_distribution<double> ux(0.0, c.width), uy(0.0, c.height);
+    std::vector<double> x(300), y(300);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      x[k] = ux(random);
+      y[k] = uy(random);
+    }
+    auto separation = [&](double d_, double length, bool periodic) {
+      return periodic ? std::remainder(d_, length) : d_;
+    };
+    for (const int subdivision : {1, 2, 3}) {
+      NeighborGrid grid(d, c.radius, subdivision);
+      grid.build(x.data(), y.data(), x.size());
+      // Positions in cell order, as the sweeps see them.
+      std::vector<double> xs, ys;
+      for (const std::uint32_t k : grid.sorted()) {
+        xs.push_back(x[k]);
+        ys.push_back(y[k]);
+      }
+      PairSet expected, found;
+      for (std::uint32_t i = 0; i < xs.size(); ++i) {
+        for (std::uint32_t j = i + 1; j < xs.size(); ++j) {
+          const double dx = separation(xs[i] - xs[j], d.width, d.periodic_x);
+          const double dy = separation(ys[i] - ys[j], d.height, d.periodic_y);
+          if (dx * dx + dy * dy < c.radius * c.radius) expected.insert({i, j});
+        }
+      }
+      const auto& start = grid.cell_start();
+      for (std::uint32_t cell = 0; cell < static_cast<std::uint32_t>(grid.cell_count()); ++cell) {
+        const Stencil st = grid.forward_stencil(cell);
+        ASSERT_GT(st.size(), 0);
+        EXPECT_EQ(st.begin()->first_cell, cell);  // the cell itself comes first, unshifted
+        EXPECT_EQ(st.begin()->shift_x, 0.0);
+        EXPECT_EQ(st.begin()->shift_y, 0.0);
+        for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+          bool first = true;
+          for (const StencilSegment& s : st) {
+            const std::uint32_t j0 = first ? i + 1 : start[s.first_cell];
+            first = false;
+            for (std::uint32_t j = j0; j < start[s.last_cell + 1]; ++j) {
+              const double dx = (xs[i] - xs[j]) - s.shift_x, dy = (ys[i] - ys[j]) - s.shift_y;
+              if (dx * dx + dy * dy >= c.radius * c.radius) continue;
+              EXPECT_DOUBLE_EQ(dx, separation(xs[i] - xs[j], d.width, d.periodic_x));
+              const auto pair = std::make_pair(std::min(i, j), std::max(i, j));
+              EXPECT_TRUE(found.insert(pair).second) << "pair visited twice: " << i << "," << j;
+            }
+          }
+        }
+      }
+      EXPECT_EQ(found, expected) << c.width << " x " << c.height << ", subdivision " << subdivision;
+      EXPECT_GT(expected.size(), 0u);
+
+      // Row groups: every row once, and no two rows of a group write a common row.
+      std::vector<int> seen(static_cast<std::size_t>(grid.cells_y()), 0);
+      for (const std::vector<int>& rows : grid.row_groups()) {
+        std::set<int> written;
+        for (const int cy : rows) {
+          ++seen[static_cast<std::size_t>(cy)];
+          for (int dy = 0; dy <= subdivision; ++dy) {
+            int ny = cy + dy;
+            if (ny >= grid.cells_y()) {
+              if (!d.periodic_y) continue;
+              ny -= grid.cells_y();
+            }
+            EXPECT_TRUE(written.insert(ny).second) << "row " << ny << " written twice";
+          }
+        }
+      }
+      for (const int count : seen)
+        EXPECT_EQ(count, 1);
+    }
+  }
+}
+
 // Along a closed axis there is no wrap: the grid finds exactly the pairs of a plain
 // (not minimum-image) search, with zero shift, in a closed box and in a channel periodic in
 // x only; points on the closed edges included (wall particles sit there), and boxes

@@ -48,11 +48,10 @@ testing::State viscous_state(Integrator integrator, DensityMethod density) {
   s.params.fluid.density = density;
   s.params.fluid.viscosity.alpha = 0.5;  // heating_rate and dissipated_energy in play
   s.params.time.adaptive = true;         // dt from the accelerations: a(n) must survive
-  s.params.reorder_interval = 5;         // a re-sort falls after the restore point
   return s;
 }
 
-// Stopped at step 7 (between two re-sorts) and rebuilt from its state: after 13 more steps
+// Stopped at step 7 and rebuilt from its state: after 13 more steps
 // every array and counter is bitwise the uninterrupted run's.
 TEST(SimulationState, RestoredRunIsBitIdenticalForEveryIntegratorAndDensityMethod) {
   for (const Integrator integrator : {Integrator::euler, Integrator::modified_euler,

@@ -427,7 +427,6 @@ sph::scene::Scene resumed_scene(const sph::io::Checkpoint& checkpoint, const Opt
   scene.name = checkpoint.scene_name;
   scene.source = checkpoint.scene_file;
   scene.sim.smoothing_length = checkpoint.smoothing_length;
-  scene.sim.reorder_interval = checkpoint.reorder_interval;
   return scene;
 }
 
@@ -566,7 +565,6 @@ int run(const Options& options) {
     c.scene_name = scene.name;
     c.scene_file = summary.scene_file;
     c.smoothing_length = scene.sim.smoothing_length;
-    c.reorder_interval = scene.sim.reorder_interval;
     c.state = sim.state();
     c.initial = initial;
     c.momentum_scale = momentum_norm;

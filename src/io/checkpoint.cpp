@@ -120,7 +120,6 @@ std::string encode_payload(const Checkpoint& c) {
   w.text(c.scene_name);
   w.text(c.scene_file);
   w.value(c.smoothing_length);
-  w.value(c.reorder_interval);
 
   const SimulationState& s = c.state;
   w.value(s.time);
@@ -173,7 +172,6 @@ Checkpoint decode_payload(std::string_view payload, const fs::path& origin) {
   c.scene_name = r.text("scene_name");
   c.scene_file = r.text("scene_file");
   c.smoothing_length = r.value<double>("smoothing_length");
-  c.reorder_interval = r.value<std::int32_t>("reorder_interval");
 
   SimulationState& s = c.state;
   s.time = r.value<double>("time");
@@ -230,7 +228,6 @@ Checkpoint decode_payload(std::string_view payload, const fs::path& origin) {
   if (!(c.smoothing_length > 0.0) || !std::isfinite(c.smoothing_length)) {
     r.fail("smoothing length is not a positive number");
   }
-  if (c.reorder_interval < 1) r.fail("reorder interval < 1");
   if (n == 0) r.fail("no particles");
   if (s.steps < 0 || o.csv_rows < 1 || o.csv_rows > s.steps + 1 || o.last_csv_step < 0 ||
       o.last_csv_step > s.steps || o.frames < 0 || o.frame_schedule < 0 ||

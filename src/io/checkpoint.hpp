@@ -29,7 +29,7 @@
 
 namespace sph::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  ///< 2: no reorder interval
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 /// How far the run's outputs had got when the checkpoint was taken; a resume keeps what
@@ -59,11 +59,10 @@ struct Checkpoint {
   std::string scene_name;
   std::string scene_file;         ///< the scene file the run started from (for run.json)
   double smoothing_length = 0.0;  ///< h the run used [length]
-  std::int32_t reorder_interval = 0;
-  SimulationState state;        ///< the core's whole state
-  Diagnostics initial;          ///< the step-0 row (drifts in run.json are relative to it)
-  double momentum_scale = 0.0;  ///< sum m |v| at t = 0 (the momentum drift's scale)
-  double wall_seconds = 0.0;    ///< wall time spent stepping so far [s]
+  SimulationState state;          ///< the core's whole state
+  Diagnostics initial;            ///< the step-0 row (drifts in run.json are relative to it)
+  double momentum_scale = 0.0;    ///< sum m |v| at t = 0 (the momentum drift's scale)
+  double wall_seconds = 0.0;      ///< wall time spent stepping so far [s]
   RunSettings settings;
   OutputProgress outputs;
 };

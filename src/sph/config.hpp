@@ -147,7 +147,6 @@ struct SimulationParams {
   DivergenceParams divergence;
   WallParams walls;                 ///< used when the particles include walls
   double smoothing_length = 0.026;  ///< h [length]; set from LatticeParams by the lattice builder
-  int reorder_interval = 16;        ///< steps between re-sorting the particle arrays by cell (>= 1)
   int threads = 0;                  ///< OpenMP threads; 0 = the OpenMP default
 };
 

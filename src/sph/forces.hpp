@@ -1,12 +1,14 @@
 #pragma once
 /// \file forces.hpp
-/// One SPH force evaluation: the density sweep and the force sweep, written as gathers.
-/// Each particle sums over its own neighbours and writes only its own entries, so the
-/// result does not depend on the number of threads.
+/// One SPH force evaluation: the density sweep and the force sweep.
 ///
-/// The sweeps run on a copy of the particle fields in cell order (gathered at each
-/// evaluation), so that every stencil segment is one contiguous, branch-free loop the
-/// compiler vectorises; the results are scattered back to the state's order.
+/// The sweeps work on the particle arrays in the grid's cell order (the caller sorts them:
+/// Simulation sorts at every evaluation), so every stencil segment is one contiguous,
+/// branch-free loop the compiler vectorises. Each pair is visited once (a forward half
+/// stencil) and adds to both particles, as Newton's third law allows; rows of cells whose
+/// forward stencils write disjoint rows run on different threads, and the groups of such
+/// rows one after another (NeighborGrid::row_groups), so that every particle receives the
+/// same additions in the same order for any number of threads: the result is bit-identical.
 ///
 /// Walls and gravity (METHOD.md "Momentum": + (1/m_i) sum_walls F_ij + g) are a separate
 /// pass after the fluid sweep, so the fluid pair loop stays branch-free: the fixed wall
@@ -44,11 +46,19 @@ class ForceEvaluator {
  public:
   explicit ForceEvaluator(const ForceModel& model) : model_(model) {}
 
-  /// The whole evaluation for the grid built on the particles' current positions:
-  /// density by (S-11) (summation) or pressure from the integrated density (continuity),
-  /// then accelerations and, for continuity, d rho/dt. Returns the artificial-viscosity
-  /// heating rate dE/dt = (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij (>= 0).
+  /// The whole evaluation for `grid`, built on the fluid particles' current positions with
+  /// those particles, [0, grid.cell_start().back()), then sorted into its cell order (cell
+  /// c holds indices cell_start()[c] .. cell_start()[c+1]); later particles (walls) are
+  /// not touched. Density by (S-11) (summation) or pressure from the integrated density
+  /// (continuity), then accelerations and, for continuity, d rho/dt. Returns the
+  /// artificial-viscosity heating rate dE/dt = (1/2) sum_i sum_j m_i m_j Pi_ij v_ij .
+  /// grad_i W_ij (>= 0).
   double evaluate(Particles& particles, const NeighborGrid& grid);
+
+  /// Whether evaluate() reads the velocities (artificial viscosity, continuity density).
+  bool reads_velocity() const {
+    return model_.viscosity.active() || model_.density_method == DensityMethod::continuity;
+  }
 
   /// Fixes the wall particles (positions inside the box, masses) for every later evaluation;
   /// n = 0 means no walls. They are kept in the cell order of a grid built like the fluid
@@ -63,23 +73,19 @@ class ForceEvaluator {
   /// function of the positions; serial sum in memory order, so the same for any threads.
   double wall_energy(const Particles& particles, std::size_t fluid_count) const;
 
-  /// The parts of evaluate(), for benchmarks.
-  void gather(const Particles& particles, const NeighborGrid& grid);
-  void density_sweep(const NeighborGrid& grid);
-  double force_sweep(const NeighborGrid& grid);
+  /// The parts of evaluate(), for benchmarks (same preconditions).
+  void density_sweep(Particles& particles, const NeighborGrid& grid);
+  double force_sweep(Particles& particles, const NeighborGrid& grid);
   /// Adds the wall force (and, with WallParams::in_density, the walls' pressure term and
   /// density rate) and the body force to the accelerations of force_sweep().
-  void external_sweep(const NeighborGrid& grid);
-  void scatter(Particles& particles, const NeighborGrid& grid) const;
+  void external_sweep(Particles& particles, const NeighborGrid& grid);
 
   const ForceModel& model() const { return model_; }
 
  private:
   ForceModel model_;
-  // Fields in cell order (index k = position in grid.sorted()).
-  std::vector<double> x_, y_, vx_, vy_, mass_, density_, pressure_, pressure_over_rho2_;
-  std::vector<double> ax_, ay_, density_rate_, heating_;
-  std::vector<std::uint32_t> cell_of_sorted_;
+  std::vector<double> pressure_over_rho2_;  ///< (p - pb) / rho^2 of the last density sweep
+  std::vector<double> heating_;             ///< m_i sum_j m_j Pi_ij v_ij . grad W (viscosity)
   struct Walls;
   std::shared_ptr<const Walls> walls_;  ///< null: no walls
 };

@@ -22,55 +22,87 @@ NeighborGrid::NeighborGrid(const Domain& domain, double support_radius, int subd
         " is narrower than 3 support radii (2h = " + std::to_string(support_radius) +
         ") on a periodic axis");
   }
+  if (subdivision > kMaxSubdivision) throw std::invalid_argument("grid subdivision too large");
   const double cell_min = support_radius / subdivision;
   cells_x_ = std::max(1, static_cast<int>(std::floor(domain.width / cell_min)));
   cells_y_ = std::max(1, static_cast<int>(std::floor(domain.height / cell_min)));
   inv_cell_w_ = cells_x_ / domain.width;
   inv_cell_h_ = cells_y_ / domain.height;
   cell_start_.assign(static_cast<std::size_t>(cell_count()) + 1, 0);
+  subdivision_ = subdivision;
+  domain_ = domain;
 
-  // Segments: for each stencil row, the run cx-s .. cx+s split where it wraps along a
-  // periodic x, clipped at the edge along a closed one; rows beyond a closed y edge are
-  // left out. With >= 2s+1 cells per periodic axis (guaranteed: >= 3 support radii = 3s
-  // cells), no cell appears twice in a stencil.
-  const int s = subdivision;
-  segment_start_.reserve(static_cast<std::size_t>(cell_count()) + 1);
-  for (int cy = 0; cy < cells_y_; ++cy) {
-    for (int cx = 0; cx < cells_x_; ++cx) {
-      segment_start_.push_back(static_cast<std::uint32_t>(segments_.size()));
-      for (int dy = -s; dy <= s; ++dy) {
-        int ny = cy + dy;
-        double shift_y = 0.0;
-        if (ny < 0 || ny >= cells_y_) {
-          if (!domain.periodic_y) continue;  // no cells beyond a closed edge
-          if (ny < 0) {
-            ny += cells_y_;
-            shift_y = -domain.height;  // x_j seen at x_j - height
-          } else {
-            ny -= cells_y_;
-            shift_y = domain.height;
-          }
-        }
-        auto add = [&](int from, int to, double shift_x) {
-          segments_.push_back({static_cast<std::uint32_t>(ny * cells_x_ + from),
-                               static_cast<std::uint32_t>(ny * cells_x_ + to), shift_x, shift_y});
-        };
-        const int lo = cx - s, hi = cx + s;
-        if (!domain.periodic_x) {
-          add(std::max(lo, 0), std::min(hi, cells_x_ - 1), 0.0);
-        } else if (lo < 0) {
-          add(lo + cells_x_, cells_x_ - 1, -domain.width);
-          add(0, hi, 0.0);
-        } else if (hi >= cells_x_) {
-          add(lo, cells_x_ - 1, 0.0);
-          add(0, hi - cells_x_, domain.width);
-        } else {
-          add(lo, hi, 0.0);
-        }
-      }
-    }
+  // Row groups for forward sweeps: row cy writes rows cy .. cy+s, so two rows of a group
+  // must be more than s rows apart (cyclically along a periodic y). Rows cy mod (s+1)
+  // form s+1 groups over the first multiple of s+1 rows; along a periodic y the remaining
+  // rows (fewer than s+1, each within s of row 0 cyclically) get a group each.
+  const int groups = subdivision + 1;
+  const int regular = domain.periodic_y ? cells_y_ - cells_y_ % groups : cells_y_;
+  row_groups_.assign(static_cast<std::size_t>(std::min(groups, cells_y_)), {});
+  for (int cy = 0; cy < regular; ++cy)
+    row_groups_[static_cast<std::size_t>(cy % groups)].push_back(cy);
+  for (int cy = regular; cy < cells_y_; ++cy)
+    row_groups_.push_back({cy});
+}
+
+int NeighborGrid::wrap_row(int cy, int dy, double& shift_y) const {
+  // With >= 2s+1 cells per periodic axis (guaranteed: >= 3 support radii = 3s cells), no
+  // cell appears twice in a stencil.
+  int ny = cy + dy;
+  shift_y = 0.0;
+  if (ny >= 0 && ny < cells_y_) return ny;
+  if (!domain_.periodic_y) return -1;  // no cells beyond a closed edge
+  if (ny < 0) {
+    shift_y = -domain_.height;  // y_j seen at y_j - height
+    return ny + cells_y_;
   }
-  segment_start_.push_back(static_cast<std::uint32_t>(segments_.size()));
+  shift_y = domain_.height;
+  return ny - cells_y_;
+}
+
+void NeighborGrid::add_row(Stencil& st, int cx, int from, int to, int ny, double shift_y) const {
+  auto add = [&](int first, int last, double shift_x) {
+    st.add({static_cast<std::uint32_t>(ny * cells_x_ + first),
+            static_cast<std::uint32_t>(ny * cells_x_ + last), shift_x, shift_y});
+  };
+  const int lo = cx + from, hi = cx + to;
+  if (!domain_.periodic_x) {
+    const int first = std::max(lo, 0), last = std::min(hi, cells_x_ - 1);
+    if (first <= last) add(first, last, 0.0);
+  } else if (lo < 0) {
+    add(lo + cells_x_, cells_x_ - 1, -domain_.width);
+    add(0, hi, 0.0);
+  } else if (hi >= cells_x_) {
+    add(lo, cells_x_ - 1, 0.0);
+    add(0, hi - cells_x_, domain_.width);
+  } else {
+    add(lo, hi, 0.0);
+  }
+}
+
+Stencil NeighborGrid::stencil(std::uint32_t cell) const {
+  const int cx = static_cast<int>(cell) % cells_x_, cy = static_cast<int>(cell) / cells_x_;
+  const int s = subdivision_;
+  Stencil st;
+  for (int dy = -s; dy <= s; ++dy) {
+    double shift_y = 0.0;
+    const int ny = wrap_row(cy, dy, shift_y);
+    if (ny >= 0) add_row(st, cx, -s, s, ny, shift_y);
+  }
+  return st;
+}
+
+Stencil NeighborGrid::forward_stencil(std::uint32_t cell) const {
+  const int cx = static_cast<int>(cell) % cells_x_, cy = static_cast<int>(cell) / cells_x_;
+  const int s = subdivision_;
+  Stencil st;
+  add_row(st, cx, 0, s, cy, 0.0);  // starts with the cell itself: lo = cx >= 0
+  for (int dy = 1; dy <= s; ++dy) {
+    double shift_y = 0.0;
+    const int ny = wrap_row(cy, dy, shift_y);
+    if (ny >= 0) add_row(st, cx, -s, s, ny, shift_y);
+  }
+  return st;
 }
 
 int NeighborGrid::cell_of(double x, double y) const {

@@ -7,10 +7,10 @@
 /// particle's cell (s = subdivision). Built by a stable counting sort, so the order of
 /// particles within a cell, and hence every pair sum, is the same for any thread count.
 ///
-/// The stencil is stored as row segments: runs of cells that are consecutive in memory
-/// and share one periodic shift. With the particles in cell order, a segment is one
-/// contiguous index range, and the minimum image of a pair inside it is a plain
-/// subtraction of the segment's shift: no per-pair branch.
+/// A stencil is a list of row segments, computed on demand: runs of cells that are
+/// consecutive in memory and share one periodic shift. With the particles in cell order, a
+/// segment is one contiguous index range, and the minimum image of a pair inside it is a
+/// plain subtraction of the segment's shift: no per-pair branch.
 
 #include <array>
 #include <cstdint>
@@ -19,6 +19,9 @@
 #include "config.hpp"
 
 namespace sph {
+
+/// The largest grid subdivision (cells of support_radius / s, a (2s+1)^2 stencil).
+inline constexpr int kMaxSubdivision = 4;
 
 /// Minimum-image separation along one periodic axis of length `length`
 /// (|d| < length on entry, |result| <= length / 2). Exactly antisymmetric in floating
@@ -36,6 +39,21 @@ struct StencilSegment {
   std::uint32_t last_cell;
   double shift_x;
   double shift_y;
+};
+
+/// The segments of one cell's stencil, computed on demand (no per-cell storage): at most
+/// two per stencil row (a row splits where it wraps around a periodic x).
+class Stencil {
+ public:
+  static constexpr int kMaxSegments = 2 * (2 * kMaxSubdivision + 1);
+  const StencilSegment* begin() const { return segment_.data(); }
+  const StencilSegment* end() const { return segment_.data() + count_; }
+  int size() const { return count_; }
+  void add(const StencilSegment& s) { segment_[static_cast<std::size_t>(count_++)] = s; }
+
+ private:
+  std::array<StencilSegment, static_cast<std::size_t>(kMaxSegments)> segment_{};
+  int count_ = 0;
 };
 
 class NeighborGrid {
@@ -63,22 +81,33 @@ class NeighborGrid {
   /// The cell of each particle index, from the last build.
   const std::vector<std::uint32_t>& particle_cell() const { return particle_cell_; }
 
-  /// The stencil of `cell`: segments covering each surrounding cell exactly once.
-  const StencilSegment* segments_begin(std::uint32_t cell) const {
-    return segments_.data() + segment_start_[cell];
-  }
-  const StencilSegment* segments_end(std::uint32_t cell) const {
-    return segments_.data() + segment_start_[cell + 1];
-  }
+  /// The stencil of `cell`: segments covering each of the (2s+1)^2 surrounding cells
+  /// exactly once.
+  Stencil stencil(std::uint32_t cell) const;
+
+  /// The forward half of the stencil, for sweeps that visit each pair once (Newton's third
+  /// law): the cell itself and the s cells after it in its row, then the 2s+1 cells of
+  /// each of the s rows above. Every pair of cells within the stencil's reach is in
+  /// exactly one of the two cells' forward stencils, or is the cell itself. The first
+  /// segment always begins with `cell` itself (shift 0): a pair loop starts it at the
+  /// particle after i, so that pairs inside the cell are visited once too.
+  Stencil forward_stencil(std::uint32_t cell) const;
+
+  /// Rows of cells grouped so that the forward stencils of different rows in one group
+  /// reach disjoint rows (rows cy .. cy+s, wrapped along a periodic y): rows of one group
+  /// may be swept at once by different threads, each writing its own and its forward
+  /// neighbours' entries. The groups and their order depend only on the grid, never on the
+  /// number of threads.
+  const std::vector<std::vector<int>>& row_groups() const { return row_groups_; }
 
   /// Calls f(j, shift_x, shift_y) for every particle j in the stencil of `cell`
   /// (positions in build order, i.e. indices into the arrays given to build()).
   template <class F>
   void for_each_candidate(std::uint32_t cell, F&& f) const {
-    for (const StencilSegment* s = segments_begin(cell); s != segments_end(cell); ++s) {
-      const std::uint32_t end = cell_start_[s->last_cell + 1];
-      for (std::uint32_t k = cell_start_[s->first_cell]; k < end; ++k) {
-        f(sorted_[k], s->shift_x, s->shift_y);
+    for (const StencilSegment& s : stencil(cell)) {
+      const std::uint32_t end = cell_start_[s.last_cell + 1];
+      for (std::uint32_t k = cell_start_[s.first_cell]; k < end; ++k) {
+        f(sorted_[k], s.shift_x, s.shift_y);
       }
     }
   }
@@ -92,8 +121,15 @@ class NeighborGrid {
   std::vector<std::uint32_t> sorted_;
   std::vector<std::uint32_t> particle_cell_;
   std::vector<std::uint32_t> fill_;
-  std::vector<std::uint32_t> segment_start_;
-  std::vector<StencilSegment> segments_;
+  /// Adds the cells [cx + from, cx + to] of row ny (already wrapped) with shift_y,
+  /// split where they wrap along a periodic x, clipped along a closed one.
+  void add_row(Stencil& st, int cx, int from, int to, int ny, double shift_y) const;
+  /// Row cy + dy wrapped along a periodic y (with its shift), or -1 beyond a closed edge.
+  int wrap_row(int cy, int dy, double& shift_y) const;
+
+  int subdivision_ = 2;
+  Domain domain_;
+  std::vector<std::vector<int>> row_groups_;
 };
 
 }  // namespace sph

@@ -29,6 +29,25 @@ struct Particles {
   void resize(std::size_t n);
   /// Reorder every array so that new index k holds old index order[k].
   void permute(const std::vector<std::uint32_t>& order);
+  /// The same for the first order.size() entries only (order a permutation of [0,
+  /// order.size())); later entries (the walls) stay. Uses `scratch` and allocates nothing
+  /// once the scratch buffers have grown to size(); copies on `threads` threads.
+  struct Scratch;
+  void permute_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch, int threads);
 };
+
+/// Reusable buffers for Particles::permute_prefix and permute_prefix().
+struct Particles::Scratch {
+  std::vector<double> real;
+  std::vector<std::uint32_t> index;
+  std::vector<ParticleKind> kind;
+};
+
+/// Entries [0, order.size()) of `values` become values[order[k]]; later entries stay.
+/// `values` swaps buffers with `scratch` (so the arrays keep their capacity between calls).
+/// An array shorter than `order` (one not in use) is left alone.
+template <class T>
+void permute_prefix(std::vector<T>& values, const std::vector<std::uint32_t>& order,
+                    std::vector<T>& scratch, int threads);
 
 }  // namespace sph

@@ -63,7 +63,6 @@ void check_params(const SimulationParams& p, const Particles& particles) {
       !(p.fluid.viscosity.eta2 > 0.0)) {
     fail("viscosity needs alpha >= 0, beta >= 0, eta2 > 0");
   }
-  if (p.reorder_interval < 1) fail("reorder_interval must be >= 1");
   if (particles.size() == 0) fail("no particles");
   if (particles.size() >= std::numeric_limits<std::uint32_t>::max()) fail("too many particles");
 }
@@ -125,8 +124,8 @@ struct Simulation::Impl {
   std::int64_t last_violations = 0;
   std::int64_t violation_steps = 0;
   std::string divergence;
-  std::size_t fluid = 0;             ///< particles [0, fluid) are fluid, the rest walls
-  std::vector<std::uint32_t> order;  ///< reorder()'s permutation, walls included
+  std::size_t fluid = 0;       ///< particles [0, fluid) are fluid, the rest walls
+  Particles::Scratch scratch;  ///< buffers for sorting the arrays by cell
 
   /// The model and grid for `p`, with `initial` as they are: nothing evaluated.
   struct Bare {};
@@ -171,7 +170,7 @@ struct Simulation::Impl {
           // The summation value, so that both methods start from the same state.
           ForceModel summation = model;
           summation.density_method = DensityMethod::summation;
-          grid.build(particles.x.data(), particles.y.data(), fluid);
+          build_grid_and_sort();
           ForceEvaluator first(summation);
           first.copy_walls_from(evaluator);
           first.evaluate(particles, grid);
@@ -185,7 +184,6 @@ struct Simulation::Impl {
           break;
       }
     }
-    reorder();
     evaluate();
   }
 
@@ -267,24 +265,25 @@ struct Simulation::Impl {
     }
   }
 
-  /// Sorts the arrays by cell so that neighbours sit close in memory.
-  void reorder() {
+  /// Builds the grid on the fluid's positions and sorts the fluid's arrays (and the
+  /// integrator's copies of the step's start) into its cell order, as the force sweeps
+  /// need; the walls stay where they are, after the fluid. Sorting at every evaluation
+  /// keeps neighbours close in memory and costs less than a copy: the order changes
+  /// little from one evaluation to the next.
+  void build_grid_and_sort() {
     grid.build(particles.x.data(), particles.y.data(), fluid);
-    if (fluid == particles.size()) {
-      particles.permute(grid.sorted());
-      return;
+    const auto& order = grid.sorted();
+    const int threads = params.threads;
+    particles.permute_prefix(order, scratch, threads);
+    for (auto* v : {&x0, &y0, &vx0, &vy0, &density0, &ax0, &ay0, &density_rate0}) {
+      permute_prefix(*v, order, scratch.real, threads);
     }
-    // The fluid by cell; the walls stay where they are, after it.
-    order.assign(grid.sorted().begin(), grid.sorted().end());
-    for (std::size_t i = fluid; i < particles.size(); ++i)
-      order.push_back(static_cast<std::uint32_t>(i));
-    particles.permute(order);
   }
 
   /// One force evaluation at the current positions, velocities (and densities).
   void evaluate() {
     wrap_positions();
-    grid.build(particles.x.data(), particles.y.data(), fluid);
+    build_grid_and_sort();
     // Summation density is recomputed at every evaluation; continuity density only
     // updates the pressure.
     heating_rate = evaluator.evaluate(particles, grid);
@@ -428,7 +427,24 @@ struct Simulation::Impl {
     const double half = 0.5 * dt;
     const double heat_start = heating_rate;
     const std::size_t n = fluid;  // wall particles never move
-    vx0.resize(n);                // v(n+1/2)
+    if (!evaluator.reads_velocity()) {
+      // Forces of the positions alone: v(n+1/2) can stay in v during the evaluation
+      // (the same arithmetic as below, without the copy).
+      for (std::size_t i = 0; i < n; ++i) {
+        p.vx[i] += p.ax[i] * half;  // kick
+        p.vy[i] += p.ay[i] * half;
+        p.x[i] += p.vx[i] * dt;  // drift
+        p.y[i] += p.vy[i] * dt;
+      }
+      evaluate();
+      for (std::size_t i = 0; i < n; ++i) {
+        p.vx[i] += p.ax[i] * half;  // kick
+        p.vy[i] += p.ay[i] * half;
+      }
+      dissipated += 0.5 * (heat_start + heating_rate) * dt;
+      return;
+    }
+    vx0.resize(n);  // v(n+1/2)
     vy0.resize(n);
     if (continuity()) density0.resize(n);  // rho(n+1/2)
     for (std::size_t i = 0; i < n; ++i) {
@@ -510,7 +526,6 @@ Simulation::~Simulation() = default;
 StepStatus Simulation::step() {
   Impl& s = *impl_;
   if (!s.divergence.empty()) return StepStatus::diverged;
-  if (s.steps % s.params.reorder_interval == 0) s.reorder();
   const double dt = s.choose_dt();
   s.last_violations = s.count_violations(dt);
   if (s.last_violations > 0) ++s.violation_steps;

@@ -26,8 +26,8 @@ struct ActiveTerms {
 };
 
 /// Everything a Simulation carries from one step to the next: restoring it continues the run
-/// bit for bit. The particle arrays are in memory order (the cell re-sort every
-/// reorder_interval steps is keyed on `steps`), and ax, ay, density_rate are the last
+/// bit for bit. The particle arrays are in memory order (the fluid in the cell order of the
+/// last evaluation, then the walls), and ax, ay, density_rate are the last
 /// evaluation's, the integrators' history (leapfrog's a(n), continuity's d rho/dt).
 /// Whatever the core adds to its step-to-step state belongs here too.
 struct SimulationState {
