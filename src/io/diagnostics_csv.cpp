@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -96,18 +97,28 @@ void DiagnosticsCsv::append(const std::string& text) {
 }
 
 void DiagnosticsCsv::write(const Diagnostics& d) {
+  // std::to_chars: the shortest text that reads back to the same double (exact round trip,
+  // like %.17g, but several times faster; a row is written at every step).
   char row[512];
-  const int length = std::snprintf(
-      row, sizeof row,
-      "%" PRId64 ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%" PRId64
-      ",%.17g,%.17g\n",
-      d.step, d.time, d.dt, d.kinetic_energy, d.internal_energy, d.dissipated_energy,
-      d.total_energy, d.momentum_x, d.momentum_y, d.density_min, d.density_max, d.density_mean,
-      d.max_speed, d.dt_force_violations, d.wall_energy, d.gravity_energy);
-  if (length < 0 || static_cast<std::size_t>(length) >= sizeof row) {
-    throw IoError(path_, "row does not fit the row buffer");
+  char* out = row;
+  char* const end = row + sizeof row;
+  auto put = [&](auto value) {
+    const auto [next, error] = std::to_chars(out, end - 1, value);
+    if (error != std::errc()) throw IoError(path_, "row does not fit the row buffer");
+    out = next;
+    *out++ = ',';
+  };
+  put(d.step);
+  for (const double v :
+       {d.time, d.dt, d.kinetic_energy, d.internal_energy, d.dissipated_energy, d.total_energy,
+        d.momentum_x, d.momentum_y, d.density_min, d.density_max, d.density_mean, d.max_speed}) {
+    put(v);
   }
-  append(std::string(row, static_cast<std::size_t>(length)));
+  put(d.dt_force_violations);
+  put(d.wall_energy);
+  put(d.gravity_energy);
+  out[-1] = '\n';
+  append(std::string(row, static_cast<std::size_t>(out - row)));
   ++rows_;
 }
 

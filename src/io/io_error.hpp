@@ -31,4 +31,26 @@ class InputError : public std::runtime_error {
 void write_file_atomically(const std::filesystem::path& path, const std::string& text,
                            bool durable = false);
 
+/// The streaming form of write_file_atomically, for files too large to hold in memory:
+/// append() writes through to the temporary, commit() renames it into place (fsync'ed
+/// first with `durable`). Destroyed without commit() (an error, an exception), it removes
+/// the temporary and leaves any earlier file under `path` as it was.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::filesystem::path& path, bool durable = false);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  void append(const char* data, std::size_t size);
+  void append(const std::string& text) { append(text.data(), text.size()); }
+  void commit();
+
+ private:
+  [[noreturn]] void fail(const char* what);
+  std::filesystem::path path_, temporary_;
+  int fd_ = -1;
+  bool durable_ = false;
+};
+
 }  // namespace sph::io

@@ -14,45 +14,68 @@ namespace sph::io {
 
 namespace fs = std::filesystem;
 
-void write_file_atomically(const fs::path& path, const std::string& text, bool durable) {
-  const fs::path temporary = path.string() + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(temporary, std::string("cannot create file: ") + std::strerror(errno));
-  const auto fail = [&](const char* what) {
-    const int error = errno;
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    throw IoError(path, std::string(what) + ": " + std::strerror(error));
-  };
-  const char* data = text.data();
-  std::size_t left = text.size();
+AtomicFile::AtomicFile(const fs::path& path, bool durable)
+    : path_(path), temporary_(path.string() + ".tmp"), durable_(durable) {
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw IoError(temporary_, std::string("cannot create file: ") + std::strerror(errno));
+  }
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void AtomicFile::fail(const char* what) {
+  const int error = errno;
+  ::close(fd_);
+  fd_ = -1;
+  ::unlink(temporary_.c_str());
+  throw IoError(path_, std::string(what) + ": " + std::strerror(error));
+}
+
+void AtomicFile::append(const char* data, std::size_t left) {
   while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
+    const ssize_t written = ::write(fd_, data, left);
     if (written < 0 && errno == EINTR) continue;
     if (written <= 0) fail("write failed");
     data += written;
     left -= static_cast<std::size_t>(written);
   }
-  if (durable && ::fsync(fd) != 0) fail("fsync failed");
+}
+
+void AtomicFile::commit() {
+  if (durable_ && ::fsync(fd_) != 0) fail("fsync failed");
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const int error = errno;
-    ::unlink(temporary.c_str());
-    throw IoError(path, std::string("write failed: ") + std::strerror(error));
+    ::unlink(temporary_.c_str());
+    throw IoError(path_, std::string("write failed: ") + std::strerror(error));
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const int error = errno;
-    ::unlink(temporary.c_str());
-    throw IoError(path, "cannot rename from " + temporary.string() + ": " + std::strerror(error));
+    ::unlink(temporary_.c_str());
+    throw IoError(path_, "cannot rename from " + temporary_.string() + ": " + std::strerror(error));
   }
-  if (durable) {
+  if (durable_) {
     // The rename is durable once the folder's entry is on disk.
-    const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    const fs::path folder = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
     const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dir >= 0) {
       ::fsync(dir);
       ::close(dir);
     }
   }
+}
+
+void write_file_atomically(const fs::path& path, const std::string& text, bool durable) {
+  AtomicFile file(path, durable);
+  file.append(text);
+  file.commit();
 }
 
 void prepare_output_dir(const fs::path& dir, bool force) {

@@ -2,7 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+// GCC 12's AVX-512 intrinsics (reached through stdx::reduce with -march=native) trip a
+// false -Wmaybe-uninitialized inside the compiler's own header.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <experimental/simd>
+#pragma GCC diagnostic pop
 #include <stdexcept>
+#include <type_traits>
 
 #include "parallel.hpp"
 #include "walls.hpp"
@@ -58,15 +65,82 @@ inline void for_each_forward_segment(const Stencil& stencil, const std::uint32_t
   }
 }
 
+// The pair loops run on SIMD vectors of Lanes::size() neighbours (std::experimental::simd,
+// libstdc++'s Parallelism TS 2: 2 lanes on baseline x86-64, 4 or 8 with -march=native), the
+// rest of a segment one by one; one body, written once for T = Lanes and T = double. The
+// lanes are summed in a fixed order, so results do not depend on the thread count (they do
+// depend on the lane count, i.e. on the build's target).
+namespace stdx = std::experimental;
+using Lanes = stdx::native_simd<double>;
+constexpr std::uint32_t kLanes = static_cast<std::uint32_t>(Lanes::size());
+
+inline double sqrt_of(double a) {
+  return std::sqrt(a);
+}
+inline Lanes sqrt_of(const Lanes& a) {
+  return stdx::sqrt(a);
+}
+inline double max_of(double a, double b) {
+  return std::max(a, b);
+}
+inline Lanes max_of(const Lanes& a, const Lanes& b) {
+  return stdx::max(a, b);
+}
+inline double min_of(double a, double b) {
+  return std::min(a, b);
+}
+inline Lanes min_of(const Lanes& a, const Lanes& b) {
+  return stdx::min(a, b);
+}
+inline double sum_of(double a) {
+  return a;
+}
+inline double sum_of(const Lanes& a) {
+  return stdx::reduce(a);
+}
+template <class T>
+inline T load(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return *p;
+  } else {
+    return T(p, stdx::element_aligned);
+  }
+}
+inline void store(double* p, double v) {
+  *p = v;
+}
+inline void store(double* p, const Lanes& v) {
+  v.copy_to(p, stdx::element_aligned);
+}
+
+/// body(j, T{}) over [j0, j1): blocks of kLanes neighbours from j with T = Lanes, then the
+/// remaining ones with T = double.
+template <class Body>
+inline void for_each_block(std::uint32_t j0, std::uint32_t j1, Body&& body) {
+  std::uint32_t j = j0;
+  for (; j < j1 && j1 - j >= kLanes; j += kLanes)
+    body(j, Lanes{});
+  for (; j < j1; ++j)
+    body(j, 0.0);
+}
+
+/// Per-particle sums of a pair loop, one set per type (the SIMD and the scalar part).
+template <class T>
+struct PairSums {
+  T ax = T(0.0), ay = T(0.0), rate = T(0.0), heat = T(0.0);
+};
+
 /// Branch-free cubic spline pieces (METHOD.md "Kernel"): with t = max(2 - q, 0) and
 /// s = max(1 - q, 0), f(q) = t^3/4 - s^3 and f'(q) = -3 t^2/4 + 3 s^2 on all of q >= 0,
 /// zero beyond the support. Equal to the piecewise forms of kernel.hpp.
-inline double spline_value(double q) {
-  const double t = std::max(2.0 - q, 0.0), s = std::max(1.0 - q, 0.0);
+template <class T>
+inline T spline_value(T q) {
+  const T t = max_of(T(2.0) - q, T(0.0)), s = max_of(T(1.0) - q, T(0.0));
   return 0.25 * t * t * t - s * s * s;
 }
-inline double spline_derivative(double q) {
-  const double t = std::max(2.0 - q, 0.0), s = std::max(1.0 - q, 0.0);
+template <class T>
+inline T spline_derivative(T q) {
+  const T t = max_of(T(2.0) - q, T(0.0)), s = max_of(T(1.0) - q, T(0.0));
   return -0.75 * t * t + 3.0 * s * s;
 }
 
@@ -106,47 +180,57 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
       [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
       [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
       [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
-      double sum_ax = 0.0, sum_ay = 0.0, sum_rate = 0.0, sum_heat = 0.0;
+      PairSums<Lanes> vector_sums;
+      PairSums<double> scalar_sums;
       for_each_forward_segment(
           stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-#pragma omp simd reduction(+ : sum_ax, sum_ay, sum_rate, sum_heat)
-            for (std::uint32_t j = j0; j < j1; ++j) {
-              const double dx = (xi - x[j]) - sx, dy = (yi - y[j]) - sy;
-              const double r2 = dx * dx + dy * dy;
-              const double r = std::sqrt(r2);
+            for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+              using T = decltype(lanes);
+              PairSums<T>& sums = [&]() -> PairSums<T>& {
+                if constexpr (std::is_same_v<T, double>) {
+                  return scalar_sums;
+                } else {
+                  return vector_sums;
+                }
+              }();
+              const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+              const T r2 = dx * dx + dy * dy;
+              const T r = sqrt_of(r2);
               // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
-              const double f = gradient_norm * spline_derivative(r * inv_h) / std::max(r, 1e-300);
-              double term = pi_over_rho2 + p_over_rho2[j];
+              const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
+              const T mj = load<T>(mass + j);
+              T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
               if constexpr (kViscosity || kContinuity) {
-                const double dvx = vxi - vx[j], dvy = vyi - vy[j];
-                const double v_dot_grad = f * (dvx * dx + dvy * dy);
+                const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
+                const T v_dot_r = dvx * dx + dvy * dy;
+                const T v_dot_grad = f * v_dot_r;
                 if constexpr (kViscosity) {
                   // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
                   // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
-                  const double v_dot_r = std::min(dvx * dx + dvy * dy, 0.0);
-                  const double mu = h * v_dot_r / (r2 + eta2_h2);
-                  const double viscous =
-                      (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + density[j]));
+                  const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
+                  const T viscous =
+                      (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + load<T>(density + j)));
                   term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
-                  sum_heat += mass[j] * viscous * v_dot_grad;
+                  sums.heat += mj * viscous * v_dot_grad;
                 }
                 if constexpr (kContinuity) {
-                  sum_rate += mass[j] * v_dot_grad;  // (S-3)
-                  density_rate[j] += mi * v_dot_grad;
+                  sums.rate += mj * v_dot_grad;  // (S-3)
+                  store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
                 }
               }
-              const double tgx = term * f * dx, tgy = term * f * dy;
-              sum_ax -= mass[j] * tgx;
-              sum_ay -= mass[j] * tgy;
-              ax[j] += mi * tgx;
-              ay[j] += mi * tgy;
-            }
+              const T tgx = term * f * dx, tgy = term * f * dy;
+              sums.ax -= mj * tgx;
+              sums.ay -= mj * tgy;
+              store(ax + j, load<T>(ax + j) + mi * tgx);
+              store(ay + j, load<T>(ay + j) + mi * tgy);
+            });
           });
-      ax[i] += sum_ax;
-      ay[i] += sum_ay;
-      if constexpr (kContinuity) density_rate[i] += sum_rate;
+      ax[i] += sum_of(vector_sums.ax) + scalar_sums.ax;
+      ay[i] += sum_of(vector_sums.ay) + scalar_sums.ay;
+      if constexpr (kContinuity) density_rate[i] += sum_of(vector_sums.rate) + scalar_sums.rate;
       // Each pair once: sum_i m_i sum_(j forward) m_j Pi_ij v_ij . g is the whole
       // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
+      [[maybe_unused]] const double sum_heat = sum_of(vector_sums.heat) + scalar_sums.heat;
       if constexpr (kViscosity) heating[i] = mi * sum_heat;
     }
   });
@@ -240,18 +324,23 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
     const Stencil stencil = grid.forward_stencil(cell);
     for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
       const double xi = x[i], yi = y[i], mi = mass[i];
-      double sum_i = 0.0;
+      Lanes vector_sum(0.0);
+      double scalar_sum = 0.0;
       for_each_forward_segment(
           stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-#pragma omp simd reduction(+ : sum_i)
-            for (std::uint32_t j = j0; j < j1; ++j) {
-              const double dx = (xi - x[j]) - sx, dy = (yi - y[j]) - sy;
-              const double w = spline_value(std::sqrt(dx * dx + dy * dy) * inv_h);
-              sum_i += mass[j] * w;
-              sum[j] += mi * w;
-            }
+            for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+              using T = decltype(lanes);
+              const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+              const T w = spline_value(sqrt_of(dx * dx + dy * dy) * inv_h);
+              if constexpr (std::is_same_v<T, double>) {
+                scalar_sum += load<T>(mass + j) * w;
+              } else {
+                vector_sum += load<T>(mass + j) * w;
+              }
+              store(sum + j, load<T>(sum + j) + mi * w);
+            });
           });
-      sum[i] += sum_i;
+      sum[i] += sum_of(vector_sum) + scalar_sum;
     }
   });
 
