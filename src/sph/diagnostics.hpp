@@ -31,9 +31,11 @@ struct Diagnostics {
   double gravity_energy = 0.0;  ///< -sum_i m_i g . r_i, zero at the origin
 };
 
-/// Fills the energy, momentum and field columns from the fluid particles (deterministic:
-/// serial sums in memory order of a fixed permutation, see simulation.cpp). Reads
+/// Fills the energy, momentum and field columns from the fluid particles. Deterministic:
+/// sums over fixed blocks of particles in memory order, then over the blocks in order, so
+/// the result does not depend on `threads` (OpenMP threads; 0 = the OpenMP default). Reads
 /// `out.dissipated_energy` and `out.wall_energy` for the total.
-void measure(const Particles& particles, const FluidParams& fluid, Diagnostics& out);
+void measure(const Particles& particles, const FluidParams& fluid, Diagnostics& out,
+             int threads = 1);
 
 }  // namespace sph

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "parallel.hpp"
+
 namespace sph {
 
 NeighborGrid::NeighborGrid(const Domain& domain, double support_radius, int subdivision) {
@@ -113,15 +115,18 @@ int NeighborGrid::cell_of(double x, double y) const {
   return cy * cells_x_ + cx;
 }
 
-void NeighborGrid::build(const double* x, const double* y, std::size_t n) {
+void NeighborGrid::build(const double* x, const double* y, std::size_t n, int threads) {
   particle_cell_.resize(n);
   sorted_.resize(n);
+  std::uint32_t* cell = particle_cell_.data();
+  const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+  for (std::int64_t i = 0; i < count; ++i)
+    cell[i] = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
+  // The counting sort itself is serial: its order is the particles' index order.
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
-    particle_cell_[i] = c;
-    ++cell_start_[c + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    ++cell_start_[cell[i] + 1];
   for (std::size_t c = 1; c < cell_start_.size(); ++c)
     cell_start_[c] += cell_start_[c - 1];
   // Stable scatter: within a cell, particles keep their index order.

@@ -66,8 +66,9 @@ class NeighborGrid {
   NeighborGrid(const Domain& domain, double support_radius, int subdivision = 2);
 
   /// Sorts particle indices [0, n) by cell. Positions must lie in the box (a position just
-  /// outside a closed edge is counted in the edge cell).
-  void build(const double* x, const double* y, std::size_t n);
+  /// outside a closed edge is counted in the edge cell). `threads` (OpenMP threads, 0 = the
+  /// OpenMP default) share the cell lookups; the order is the same for any number.
+  void build(const double* x, const double* y, std::size_t n, int threads = 1);
 
   int cells_x() const { return cells_x_; }
   int cells_y() const { return cells_y_; }

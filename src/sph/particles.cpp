@@ -64,4 +64,14 @@ void Particles::permute_prefix(const std::vector<std::uint32_t>& order, Scratch&
   sph::permute_prefix(kind, order, scratch.kind, threads);
 }
 
+void Particles::permute_state_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch,
+                                     int threads, bool density_is_state) {
+  for (auto* v : {&x, &y, &vx, &vy, &mass}) {
+    sph::permute_prefix(*v, order, scratch.real, threads);
+  }
+  if (density_is_state) sph::permute_prefix(density, order, scratch.real, threads);
+  sph::permute_prefix(id, order, scratch.index, threads);
+  sph::permute_prefix(kind, order, scratch.kind, threads);
+}
+
 }  // namespace sph

@@ -34,6 +34,12 @@ struct Particles {
   /// once the scratch buffers have grown to size(); copies on `threads` threads.
   struct Scratch;
   void permute_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch, int threads);
+  /// permute_prefix() of the arrays a force evaluation does not recompute: positions,
+  /// velocities, mass, id, kind, and the density when `density_is_state` (continuity
+  /// density). The others (accelerations, pressure, density rate, and a summation
+  /// density) keep their old order until the evaluation that follows overwrites them.
+  void permute_state_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch, int threads,
+                            bool density_is_state);
 };
 
 /// Reusable buffers for Particles::permute_prefix and permute_prefix().

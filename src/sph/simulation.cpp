@@ -16,6 +16,17 @@ namespace sph {
 
 namespace {
 
+/// Runs body(i) for every i in [0, n), split statically over `threads` (OpenMP threads;
+/// 0 = the OpenMP default). For element-wise updates, whose result does not depend on the
+/// number of threads.
+template <class Body>
+void for_each_index(std::size_t n, int threads, Body&& body) {
+  const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+  for (std::int64_t i = 0; i < count; ++i)
+    body(static_cast<std::size_t>(i));
+}
+
 void check_params(const SimulationParams& p, const Particles& particles) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
   // METHOD.md "Momentum": + g. Along a periodic axis g has no potential (the fluid would
@@ -253,16 +264,15 @@ struct Simulation::Impl {
   void wrap_positions() {
     const double w = params.domain.width, hgt = params.domain.height;
     const bool wrap_x = params.domain.periodic_x, wrap_y = params.domain.periodic_y;
-    const auto n = static_cast<std::int64_t>(fluid);
     double* x = particles.x.data();
     double* y = particles.y.data();
-    for (std::int64_t i = 0; i < n; ++i) {
+    for_each_index(fluid, params.threads, [&](std::size_t i) {
       if (wrap_x && (x[i] < 0.0 || x[i] >= w)) x[i] -= w * std::floor(x[i] / w);
       if (wrap_y && (y[i] < 0.0 || y[i] >= hgt)) y[i] -= hgt * std::floor(y[i] / hgt);
       // floor can round a tiny negative value up to exactly the box size.
       if (wrap_x && x[i] >= w) x[i] = 0.0;
       if (wrap_y && y[i] >= hgt) y[i] = 0.0;
-    }
+    });
   }
 
   /// Builds the grid on the fluid's positions and sorts the fluid's arrays (and the
@@ -271,10 +281,11 @@ struct Simulation::Impl {
   /// keeps neighbours close in memory and costs less than a copy: the order changes
   /// little from one evaluation to the next.
   void build_grid_and_sort() {
-    grid.build(particles.x.data(), particles.y.data(), fluid);
-    const auto& order = grid.sorted();
     const int threads = params.threads;
-    particles.permute_prefix(order, scratch, threads);
+    grid.build(particles.x.data(), particles.y.data(), fluid, threads);
+    const auto& order = grid.sorted();
+    // What the evaluation recomputes needs no reordering (Particles::permute_state_prefix).
+    particles.permute_state_prefix(order, scratch, threads, continuity());
     for (auto* v : {&x0, &y0, &vx0, &vy0, &density0, &ax0, &ay0, &density_rate0}) {
       permute_prefix(*v, order, scratch.real, threads);
     }
@@ -361,13 +372,14 @@ struct Simulation::Impl {
   void step_euler(double dt) {
     auto& p = particles;
     const double heat_start = heating_rate;
-    for (std::size_t i = 0; i < fluid; ++i) {
+    const bool rate = continuity();
+    for_each_index(fluid, params.threads, [&](std::size_t i) {
       p.x[i] += p.vx[i] * dt;
       p.y[i] += p.vy[i] * dt;
       p.vx[i] += p.ax[i] * dt;
       p.vy[i] += p.ay[i] * dt;
-      if (continuity()) p.density[i] += p.density_rate[i] * dt;
-    }
+      if (rate) p.density[i] += p.density_rate[i] * dt;
+    });
     dissipated += heat_start * dt;
     evaluate();
   }
@@ -376,15 +388,16 @@ struct Simulation::Impl {
   void step_modified_euler(double dt) {
     auto& p = particles;
     const double heat_start = heating_rate;
-    for (std::size_t i = 0; i < fluid; ++i) {
+    const bool rate = continuity();
+    for_each_index(fluid, params.threads, [&](std::size_t i) {
       const double vx_new = p.vx[i] + p.ax[i] * dt;
       const double vy_new = p.vy[i] + p.ay[i] * dt;
       p.x[i] += 0.5 * (p.vx[i] + vx_new) * dt;
       p.y[i] += 0.5 * (p.vy[i] + vy_new) * dt;
       p.vx[i] = vx_new;
       p.vy[i] = vy_new;
-      if (continuity()) p.density[i] += p.density_rate[i] * dt;
-    }
+      if (rate) p.density[i] += p.density_rate[i] * dt;
+    });
     dissipated += heat_start * dt;
     evaluate();
   }
@@ -396,25 +409,26 @@ struct Simulation::Impl {
   void step_predictor_corrector(double dt) {
     auto& p = particles;
     save_start();
-    for (std::size_t i = 0; i < fluid; ++i) {
+    const bool rate = continuity();
+    for_each_index(fluid, params.threads, [&](std::size_t i) {
       // Midpoint of (r, v) and the Euler prediction (r + v dt, v + a dt).
       p.x[i] = x0[i] + 0.5 * vx0[i] * dt;
       p.y[i] = y0[i] + 0.5 * vy0[i] * dt;
       p.vx[i] = vx0[i] + 0.5 * ax0[i] * dt;
       p.vy[i] = vy0[i] + 0.5 * ay0[i] * dt;
-      if (continuity()) p.density[i] = density0[i] + 0.5 * density_rate0[i] * dt;
-    }
+      if (rate) p.density[i] = density0[i] + 0.5 * density_rate0[i] * dt;
+    });
     evaluate();  // a(n+1/2)
     const double heat_mid = heating_rate;
-    for (std::size_t i = 0; i < fluid; ++i) {
+    for_each_index(fluid, params.threads, [&](std::size_t i) {
       const double vx_new = vx0[i] + p.ax[i] * dt;
       const double vy_new = vy0[i] + p.ay[i] * dt;
       p.x[i] = x0[i] + 0.5 * (vx0[i] + vx_new) * dt;
       p.y[i] = y0[i] + 0.5 * (vy0[i] + vy_new) * dt;
       p.vx[i] = vx_new;
       p.vy[i] = vy_new;
-      if (continuity()) p.density[i] = density0[i] + p.density_rate[i] * dt;
-    }
+      if (rate) p.density[i] = density0[i] + p.density_rate[i] * dt;
+    });
     dissipated += heat_mid * dt;
     evaluate();  // a(n+1), the next step's start
   }
@@ -430,45 +444,45 @@ struct Simulation::Impl {
     if (!evaluator.reads_velocity()) {
       // Forces of the positions alone: v(n+1/2) can stay in v during the evaluation
       // (the same arithmetic as below, without the copy).
-      for (std::size_t i = 0; i < n; ++i) {
+      for_each_index(n, params.threads, [&](std::size_t i) {
         p.vx[i] += p.ax[i] * half;  // kick
         p.vy[i] += p.ay[i] * half;
         p.x[i] += p.vx[i] * dt;  // drift
         p.y[i] += p.vy[i] * dt;
-      }
+      });
       evaluate();
-      for (std::size_t i = 0; i < n; ++i) {
+      for_each_index(n, params.threads, [&](std::size_t i) {
         p.vx[i] += p.ax[i] * half;  // kick
         p.vy[i] += p.ay[i] * half;
-      }
+      });
       dissipated += 0.5 * (heat_start + heating_rate) * dt;
       return;
     }
     vx0.resize(n);  // v(n+1/2)
     vy0.resize(n);
-    if (continuity()) density0.resize(n);  // rho(n+1/2)
-    for (std::size_t i = 0; i < n; ++i) {
+    const bool rate = continuity();
+    if (rate) density0.resize(n);  // rho(n+1/2)
+    for_each_index(n, params.threads, [&](std::size_t i) {
       vx0[i] = p.vx[i] + p.ax[i] * half;  // kick
       vy0[i] = p.vy[i] + p.ay[i] * half;
       p.x[i] += vx0[i] * dt;  // drift
       p.y[i] += vy0[i] * dt;
       p.vx[i] = vx0[i] + p.ax[i] * half;  // prediction for the evaluation only
       p.vy[i] = vy0[i] + p.ay[i] * half;
-      if (continuity()) {
+      if (rate) {
         density0[i] = p.density[i] + p.density_rate[i] * half;
         p.density[i] = density0[i] + p.density_rate[i] * half;
       }
-    }
+    });
     evaluate();
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_index(n, params.threads, [&](std::size_t i) {
       p.vx[i] = vx0[i] + p.ax[i] * half;  // kick
       p.vy[i] = vy0[i] + p.ay[i] * half;
-      if (continuity()) p.density[i] = density0[i] + p.density_rate[i] * half;
-    }
-    if (continuity()) {
-      for (std::size_t i = 0; i < n; ++i)
+      if (rate) {
+        p.density[i] = density0[i] + p.density_rate[i] * half;
         p.pressure[i] = model.eos.pressure(p.density[i]);
-    }
+      }
+    });
     // Trapezoidal heating, consistent with the two half kicks.
     dissipated += 0.5 * (heat_start + heating_rate) * dt;
   }
@@ -481,22 +495,35 @@ struct Simulation::Impl {
     const auto& p = particles;
     const double w = params.domain.width, hgt = params.domain.height;
     const bool closed_x = !params.domain.periodic_x, closed_y = !params.domain.periodic_y;
-    for (std::size_t i = 0; i < fluid; ++i) {
-      // Along a closed axis the walls must keep the fluid in.
-      const bool outside = (closed_x && !(p.x[i] >= 0.0 && p.x[i] <= w)) ||
-                           (closed_y && !(p.y[i] >= 0.0 && p.y[i] <= hgt));
-      const bool finite = std::isfinite(p.x[i]) && std::isfinite(p.y[i]) &&
-                          std::isfinite(p.vx[i]) && std::isfinite(p.vy[i]) &&
-                          std::isfinite(p.density[i]) && std::isfinite(p.ax[i]) &&
-                          std::isfinite(p.ay[i]);
-      const bool in_band = p.density[i] >= low && p.density[i] <= high;
-      if (finite && in_band && !outside) continue;
+    auto finite = [&](std::size_t i) {
+      return std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.vx[i]) &&
+             std::isfinite(p.vy[i]) && std::isfinite(p.density[i]) && std::isfinite(p.ax[i]) &&
+             std::isfinite(p.ay[i]);
+    };
+    // Along a closed axis the walls must keep the fluid in.
+    auto outside = [&](std::size_t i) {
+      return (closed_x && !(p.x[i] >= 0.0 && p.x[i] <= w)) ||
+             (closed_y && !(p.y[i] >= 0.0 && p.y[i] <= hgt));
+    };
+    auto in_band = [&](std::size_t i) { return p.density[i] >= low && p.density[i] <= high; };
+    // The first failing particle in memory order, whatever the number of threads.
+    const auto n = static_cast<std::int64_t>(fluid);
+    std::int64_t first = n;
+#pragma omp parallel for reduction(min                       \
+                                   : first) schedule(static) \
+    num_threads(thread_count(params.threads))
+    for (std::int64_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      if (!(finite(i) && in_band(i) && !outside(i))) first = std::min(first, k);
+    }
+    if (first < n) {
+      const auto i = static_cast<std::size_t>(first);
       std::ostringstream why;
       why.precision(6);
       why << "step " << steps << ", t = " << time << ": ";
-      if (!finite) {
+      if (!finite(i)) {
         why << "non-finite state at particle " << p.id[i];
-      } else if (outside) {
+      } else if (outside(i)) {
         why << "fluid particle " << p.id[i] << " at (" << p.x[i] << ", " << p.y[i]
             << ") left the box through a wall (walls.strength too low, or time.cfl too high?)";
       } else {
@@ -616,7 +643,7 @@ Diagnostics Simulation::diagnostics() const {
   d.dissipated_energy = impl_->dissipated;
   d.dt_force_violations = impl_->last_violations;
   d.wall_energy = impl_->evaluator.wall_energy(impl_->particles, impl_->fluid);
-  measure(impl_->particles, impl_->params.fluid, d);
+  measure(impl_->particles, impl_->params.fluid, d, impl_->params.threads);
   return d;
 }
 
