@@ -1,5 +1,6 @@
 #include "particle_dump.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,12 +28,20 @@ void write_particle_dump(const std::filesystem::path& path, const Particles& p) 
   std::string text = "x,y,vx,vy,density,pressure\n";
   constexpr std::size_t kChunk = 1 << 16;
   text.reserve(kChunk + 256);
+  // std::to_chars: the shortest text that reads back to the same double (an exact round
+  // trip, like %.17g, several times faster).
   char line[256];
   for (const std::uint32_t i : by_id) {
     if (p.kind[i] != ParticleKind::fluid) continue;
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.x[i], p.y[i],
-                  p.vx[i], p.vy[i], p.density[i], p.pressure[i]);
-    text += line;
+    char* out = line;
+    for (const double v : {p.x[i], p.y[i], p.vx[i], p.vy[i], p.density[i], p.pressure[i]}) {
+      const auto [next, status] = std::to_chars(out, line + sizeof line - 1, v);
+      if (status != std::errc()) throw IoError(path, "row does not fit the row buffer");
+      out = next;
+      *out++ = ',';
+    }
+    out[-1] = '\n';
+    text.append(line, static_cast<std::size_t>(out - line));
     if (text.size() >= kChunk) {
       file.append(text);
       text.clear();

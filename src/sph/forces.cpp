@@ -36,17 +36,23 @@ void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
 /// write disjoint rows), the groups one after another, and the cells of a row in order.
 /// So each particle's entries receive the same additions in the same order for any
 /// number of threads.
+/// Each thread calls its own copy of `body`: a body that captures its pointers and
+/// constants by value then holds them in registers, rather than reloading them through
+/// references at every pair.
 template <class Body>
-void for_each_cell_forward(const NeighborGrid& grid, int threads, Body&& body) {
+void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& body) {
   const int cells_x = grid.cells_x();
 #pragma omp parallel num_threads(thread_count(threads))
-  for (const std::vector<int>& rows : grid.row_groups()) {
-    const auto count = static_cast<std::int64_t>(rows.size());
+  {
+    Body local = body;
+    for (const std::vector<int>& rows : grid.row_groups()) {
+      const auto count = static_cast<std::int64_t>(rows.size());
 #pragma omp for schedule(static)
-    for (std::int64_t k = 0; k < count; ++k) {
-      const int cy = rows[static_cast<std::size_t>(k)];
-      for (int cx = 0; cx < cells_x; ++cx)
-        body(static_cast<std::uint32_t>(cy * cells_x + cx));
+      for (std::int64_t k = 0; k < count; ++k) {
+        const int cy = rows[static_cast<std::size_t>(k)];
+        for (int cx = 0; cx < cells_x; ++cx)
+          local(static_cast<std::uint32_t>(cy * cells_x + cx));
+      }
     }
   }
 }
@@ -55,8 +61,9 @@ void for_each_cell_forward(const NeighborGrid& grid, int threads, Body&& body) {
 /// in `cell` (NeighborGrid::forward_stencil): the first segment, which begins with the
 /// cell itself, from i + 1, so each pair comes once.
 template <class PairLoop>
-inline void for_each_forward_segment(const Stencil& stencil, const std::uint32_t* start,
-                                     std::uint32_t i, PairLoop&& pair_loop) {
+[[gnu::always_inline]] inline void for_each_forward_segment(const Stencil& stencil,
+                                                            const std::uint32_t* start,
+                                                            std::uint32_t i, PairLoop&& pair_loop) {
   bool first = true;
   for (const StencilSegment& s : stencil) {
     const std::uint32_t j0 = first ? i + 1 : start[s.first_cell];
@@ -74,49 +81,52 @@ namespace stdx = std::experimental;
 using Lanes = stdx::native_simd<double>;
 constexpr std::uint32_t kLanes = static_cast<std::uint32_t>(Lanes::size());
 
-inline double sqrt_of(double a) {
+[[gnu::always_inline]] inline double sqrt_of(double a) {
   return std::sqrt(a);
 }
-inline Lanes sqrt_of(const Lanes& a) {
+[[gnu::always_inline]] inline Lanes sqrt_of(const Lanes& a) {
   return stdx::sqrt(a);
 }
-inline double max_of(double a, double b) {
+[[gnu::always_inline]] inline double max_of(double a, double b) {
   return std::max(a, b);
 }
-inline Lanes max_of(const Lanes& a, const Lanes& b) {
+[[gnu::always_inline]] inline Lanes max_of(const Lanes& a, const Lanes& b) {
   return stdx::max(a, b);
 }
-inline double min_of(double a, double b) {
+[[gnu::always_inline]] inline double min_of(double a, double b) {
   return std::min(a, b);
 }
-inline Lanes min_of(const Lanes& a, const Lanes& b) {
+[[gnu::always_inline]] inline Lanes min_of(const Lanes& a, const Lanes& b) {
   return stdx::min(a, b);
 }
-inline double sum_of(double a) {
+[[gnu::always_inline]] inline double sum_of(double a) {
   return a;
 }
-inline double sum_of(const Lanes& a) {
+[[gnu::always_inline]] inline double sum_of(const Lanes& a) {
+  // A fixed pairwise order, whatever registers the lanes live in.
+  alignas(64) double lane[Lanes::size()];
+  a.copy_to(lane, stdx::vector_aligned);
   return stdx::reduce(a);
 }
 template <class T>
-inline T load(const double* p) {
+[[gnu::always_inline]] inline T load(const double* p) {
   if constexpr (std::is_same_v<T, double>) {
     return *p;
   } else {
     return T(p, stdx::element_aligned);
   }
 }
-inline void store(double* p, double v) {
+[[gnu::always_inline]] inline void store(double* p, double v) {
   *p = v;
 }
-inline void store(double* p, const Lanes& v) {
+[[gnu::always_inline]] inline void store(double* p, const Lanes& v) {
   v.copy_to(p, stdx::element_aligned);
 }
 
 /// body(j, T{}) over [j0, j1): blocks of kLanes neighbours from j with T = Lanes, then the
 /// remaining ones with T = double.
 template <class Body>
-inline void for_each_block(std::uint32_t j0, std::uint32_t j1, Body&& body) {
+[[gnu::always_inline]] inline void for_each_block(std::uint32_t j0, std::uint32_t j1, Body&& body) {
   std::uint32_t j = j0;
   for (; j < j1 && j1 - j >= kLanes; j += kLanes)
     body(j, Lanes{});
@@ -134,12 +144,12 @@ struct PairSums {
 /// s = max(1 - q, 0), f(q) = t^3/4 - s^3 and f'(q) = -3 t^2/4 + 3 s^2 on all of q >= 0,
 /// zero beyond the support. Equal to the piecewise forms of kernel.hpp.
 template <class T>
-inline T spline_value(T q) {
+[[gnu::always_inline]] inline T spline_value(T q) {
   const T t = max_of(T(2.0) - q, T(0.0)), s = max_of(T(1.0) - q, T(0.0));
   return 0.25 * t * t * t - s * s * s;
 }
 template <class T>
-inline T spline_derivative(T q) {
+[[gnu::always_inline]] inline T spline_derivative(T q) {
   const T t = max_of(T(2.0) - q, T(0.0)), s = max_of(T(1.0) - q, T(0.0));
   return -0.75 * t * t + 3.0 * s * s;
 }
@@ -172,68 +182,69 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
     if constexpr (kViscosity) heating[k] = 0.0;
   }
 
-  for_each_cell_forward(grid, model.threads, [&](std::uint32_t cell) {
-    const Stencil stencil = grid.forward_stencil(cell);
-    for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
-      const double xi = x[i], yi = y[i], mi = mass[i];
-      const double pi_over_rho2 = p_over_rho2[i];
-      [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
-      [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
-      [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
-      PairSums<Lanes> vector_sums;
-      PairSums<double> scalar_sums;
-      for_each_forward_segment(
-          stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-            for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
-              using T = decltype(lanes);
-              PairSums<T>& sums = [&]() -> PairSums<T>& {
-                if constexpr (std::is_same_v<T, double>) {
-                  return scalar_sums;
-                } else {
-                  return vector_sums;
-                }
-              }();
-              const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
-              const T r2 = dx * dx + dy * dy;
-              const T r = sqrt_of(r2);
-              // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
-              const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
-              const T mj = load<T>(mass + j);
-              T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
-              if constexpr (kViscosity || kContinuity) {
-                const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
-                const T v_dot_r = dvx * dx + dvy * dy;
-                const T v_dot_grad = f * v_dot_r;
-                if constexpr (kViscosity) {
-                  // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
-                  // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
-                  const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
-                  const T viscous =
-                      (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + load<T>(density + j)));
-                  term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
-                  sums.heat += mj * viscous * v_dot_grad;
-                }
-                if constexpr (kContinuity) {
-                  sums.rate += mj * v_dot_grad;  // (S-3)
-                  store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
-                }
-              }
-              const T tgx = term * f * dx, tgy = term * f * dy;
-              sums.ax -= mj * tgx;
-              sums.ay -= mj * tgy;
-              store(ax + j, load<T>(ax + j) + mi * tgx);
-              store(ay + j, load<T>(ay + j) + mi * tgy);
-            });
-          });
-      ax[i] += sum_of(vector_sums.ax) + scalar_sums.ax;
-      ay[i] += sum_of(vector_sums.ay) + scalar_sums.ay;
-      if constexpr (kContinuity) density_rate[i] += sum_of(vector_sums.rate) + scalar_sums.rate;
-      // Each pair once: sum_i m_i sum_(j forward) m_j Pi_ij v_ij . g is the whole
-      // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
-      [[maybe_unused]] const double sum_heat = sum_of(vector_sums.heat) + scalar_sums.heat;
-      if constexpr (kViscosity) heating[i] = mi * sum_heat;
-    }
-  });
+  for_each_cell_forward(
+      grid, model.threads, [ =, &grid ](std::uint32_t cell) __attribute__((always_inline)) {
+        const Stencil stencil = grid.forward_stencil(cell);
+        for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+          const double xi = x[i], yi = y[i], mi = mass[i];
+          const double pi_over_rho2 = p_over_rho2[i];
+          [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
+          [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
+          [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
+          PairSums<Lanes> vector_sums;
+          PairSums<double> scalar_sums;
+          for_each_forward_segment(
+              stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
+                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+                  using T = decltype(lanes);
+                  PairSums<T>& sums = [&]() -> PairSums<T>& {
+                    if constexpr (std::is_same_v<T, double>) {
+                      return scalar_sums;
+                    } else {
+                      return vector_sums;
+                    }
+                  }();
+                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+                  const T r2 = dx * dx + dy * dy;
+                  const T r = sqrt_of(r2);
+                  // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
+                  const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
+                  const T mj = load<T>(mass + j);
+                  T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
+                  if constexpr (kViscosity || kContinuity) {
+                    const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
+                    const T v_dot_r = dvx * dx + dvy * dy;
+                    const T v_dot_grad = f * v_dot_r;
+                    if constexpr (kViscosity) {
+                      // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
+                      // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
+                      const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
+                      const T viscous =
+                          (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + load<T>(density + j)));
+                      term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
+                      sums.heat += mj * viscous * v_dot_grad;
+                    }
+                    if constexpr (kContinuity) {
+                      sums.rate += mj * v_dot_grad;  // (S-3)
+                      store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
+                    }
+                  }
+                  const T tgx = term * f * dx, tgy = term * f * dy;
+                  sums.ax -= mj * tgx;
+                  sums.ay -= mj * tgy;
+                  store(ax + j, load<T>(ax + j) + mi * tgx);
+                  store(ay + j, load<T>(ay + j) + mi * tgy);
+                });
+              });
+          ax[i] += sum_of(vector_sums.ax) + scalar_sums.ax;
+          ay[i] += sum_of(vector_sums.ay) + scalar_sums.ay;
+          if constexpr (kContinuity) density_rate[i] += sum_of(vector_sums.rate) + scalar_sums.rate;
+          // Each pair once: sum_i m_i sum_(j forward) m_j Pi_ij v_ij . g is the whole
+          // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
+          [[maybe_unused]] const double sum_heat = sum_of(vector_sums.heat) + scalar_sums.heat;
+          if constexpr (kViscosity) heating[i] = mi * sum_heat;
+        }
+      });
 }
 
 }  // namespace
@@ -320,29 +331,30 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
 #pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
   for (std::int64_t k = 0; k < n; ++k)
     sum[k] = mass[k];
-  for_each_cell_forward(grid, model_.threads, [&](std::uint32_t cell) {
-    const Stencil stencil = grid.forward_stencil(cell);
-    for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
-      const double xi = x[i], yi = y[i], mi = mass[i];
-      Lanes vector_sum(0.0);
-      double scalar_sum = 0.0;
-      for_each_forward_segment(
-          stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-            for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
-              using T = decltype(lanes);
-              const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
-              const T w = spline_value(sqrt_of(dx * dx + dy * dy) * inv_h);
-              if constexpr (std::is_same_v<T, double>) {
-                scalar_sum += load<T>(mass + j) * w;
-              } else {
-                vector_sum += load<T>(mass + j) * w;
-              }
-              store(sum + j, load<T>(sum + j) + mi * w);
-            });
-          });
-      sum[i] += sum_of(vector_sum) + scalar_sum;
-    }
-  });
+  for_each_cell_forward(
+      grid, model_.threads, [ =, &grid ](std::uint32_t cell) __attribute__((always_inline)) {
+        const Stencil stencil = grid.forward_stencil(cell);
+        for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+          const double xi = x[i], yi = y[i], mi = mass[i];
+          Lanes vector_sum(0.0);
+          double scalar_sum = 0.0;
+          for_each_forward_segment(
+              stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
+                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+                  using T = decltype(lanes);
+                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+                  const T w = spline_value(sqrt_of(dx * dx + dy * dy) * inv_h);
+                  if constexpr (std::is_same_v<T, double>) {
+                    scalar_sum += load<T>(mass + j) * w;
+                  } else {
+                    vector_sum += load<T>(mass + j) * w;
+                  }
+                  store(sum + j, load<T>(sum + j) + mi * w);
+                });
+              });
+          sum[i] += sum_of(vector_sum) + scalar_sum;
+        }
+      });
 
   const bool wall_density = walls_ && model_.walls.in_density;
   if (!wall_density) {
