@@ -1,7 +1,9 @@
 // Google Benchmark of the SPH core's parts on the default scene (taylor_green.toml) at
 // several particle counts: neighbour grid build, density pass, force pass, one whole step.
 //   sph_bench --benchmark_out=sph_bench.csv --benchmark_out_format=csv
-// Counters: particle_steps_per_s (items) and ns_per_particle.
+// Counters: items_per_second (particle-steps, or particle-passes, per second) and particles
+// (the lattice's actual count). Peak memory is measured by bench/end_to_end.py, one process
+// per case (one process's peak cannot be split by case).
 #include <benchmark/benchmark.h>
 
 #include "bench_scenes.hpp"
@@ -37,14 +39,18 @@ struct Fixture {
   }
 };
 
+/// items_per_second = particle-steps (particle-passes) per second; ns per particle-step is
+/// its inverse (bench/performance_report.py).
 void report(benchmark::State& state, std::size_t n) {
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+  const double items = static_cast<double>(state.iterations()) * static_cast<double>(n);
+  state.SetItemsProcessed(static_cast<std::int64_t>(items));
+  state.counters["particles"] = static_cast<double>(n);
 }
 
 void BM_NeighborBuild(benchmark::State& state) {
   Fixture f(state.range(0), static_cast<int>(state.range(1)));
   for (auto _ : state) {
-    f.grid.build(f.particles.x.data(), f.particles.y.data(), f.particles.size());
+    f.grid.build(f.particles.x.data(), f.particles.y.data(), f.particles.size(), f.model.threads);
     benchmark::ClobberMemory();
   }
   report(state, f.particles.size());
@@ -80,7 +86,7 @@ void BM_Step(benchmark::State& state) {
 }
 
 void sizes(benchmark::internal::Benchmark* b) {
-  for (const long n : {10000L, 40000L, 160000L}) {
+  for (const long n : {10000L, 40000L, 160000L, 640000L, 1000000L}) {
     for (const long threads : {1L, 2L})
       b->Args({n, threads});
   }

@@ -17,6 +17,10 @@ scripts/build.sh -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=ON
 # minutes): every chart and table of docs/VALIDATION.md is regenerated, into build/.
 BUILD_DIR=build scripts/validate.sh --quick
 
+# The benchmarks in their short form (10k and 40k particles, a few seconds): the parts'
+# Google Benchmark, the end-to-end runs and docs/PERFORMANCE.md's report, into build/.
+BUILD_DIR=build bench/performance.sh --quick
+
 # Under the sanitizers everything runs 3-10x slower. Left out of this pass, and run only in
 # the release pass above: the long physics runs, each over 30 s here (together about 8 of
 # the pass's 15 CPU-minutes); the code they exercise is exercised by shorter tests too.

@@ -89,6 +89,37 @@ TEST(Cli, ParticleDumps) {
   EXPECT_EQ(count_lines(dump), 2901);  // header + 50 x 58 hex lattice
 }
 
+// The top-level number `key` of run.json (its writer puts one key per line).
+double json_number(const std::string& summary, const std::string& key) {
+  const std::string tag = "\"" + key + "\": ";
+  const std::size_t at = summary.find(tag);
+  if (at == std::string::npos) return -1.0;
+  return std::stod(summary.substr(at + tag.size()));
+}
+
+// run.json reports the speed and the memory of the run: ns per particle-step is the inverse
+// of particle-steps per second (to 1e-9), and the peak resident memory holds at least the
+// particles' own arrays (10 doubles, an id and a kind: 85 bytes each) and at most the
+// estimate the memory check refuses scenes by (app/resources.hpp: 256 MiB + 384 B each).
+TEST(Cli, RunSummaryReportsSpeedAndPeakMemory) {
+  const fs::path out = fresh_dir("speed_memory");
+  const Result r = run(scene("taylor_green") + " --out " + out.string() +
+                       " --steps 3 --no-render --no-plot --quiet --set particles.spacing=0.004");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string summary = read(out / "run.json");
+  const double particles = json_number(summary, "particles");
+  const double rate = json_number(summary, "particle_steps_per_second");
+  const double ns = json_number(summary, "ns_per_particle_step");
+  const double peak = json_number(summary, "peak_resident_bytes");
+  const double per_particle = json_number(summary, "peak_resident_bytes_per_particle");
+  ASSERT_GT(particles, 70000.0);  // 250 x 289 hex lattice
+  ASSERT_GT(rate, 0.0);
+  EXPECT_NEAR(ns * rate, 1e9, 1.0);
+  EXPECT_GE(peak, 85.0 * particles);
+  EXPECT_LE(peak, 256.0 * (1 << 20) + 384.0 * particles);
+  EXPECT_NEAR(per_particle * particles, peak, 1e-6 * peak);
+}
+
 // --set overrides reach the run: the resolved scene in run.json carries them.
 TEST(Cli, SetOverridesAreApplied) {
   const fs::path out = fresh_dir("overrides");

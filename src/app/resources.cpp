@@ -11,13 +11,16 @@ namespace sph::app {
 
 // kBytesPerParticle, counted from the code (doubles are 8 bytes):
 //   sph::Particles            10 doubles + id (4) + kind (1)                    85
-//   Simulation scratch        r, v, a, rho, drho/dt at the step's start (8)      64
-//   ForceEvaluator            12 cell-ordered fields + cell index                100
+//   Simulation                r, v, a, rho, drho/dt at a multi-stage step's start  64
+//   reordering by cell        one scratch array at a time (8) + index, kind (5)  13
+//   ForceEvaluator            p/rho^2 and the viscous heating                    16
 //   NeighborGrid              sorted index, particle cell                        8
-//   building the lattice      vector growth while the particles are laid          85
-//   particle dump             id map (8) + text (up to ~256)                     264
-// = 606, rounded up to 640. A checkpoint (a copy of the state and its encoding, 170) or a
-// .vtp (~125) is written when no dump is, so they share the dump's headroom.
+//   diagnostics, dumps        id map (4), 64 KiB text chunks                     4
+// = 190 while running. A checkpoint adds a copy of the state and its encoding (170), and
+// laying the lattice out grows vectors (85) before the run's arrays exist: 360 at most,
+// rounded up to 384. Measured (bench/end_to_end.py, docs/PERFORMANCE.md): about 171 bytes
+// per particle of peak RSS at a million particles with the default scene, 227 with the
+// predictor-corrector and artificial viscosity, libraries and start-up included.
 
 namespace {
 
@@ -83,6 +86,12 @@ std::optional<AvailableMemory> available_memory() {
     consider(*max - current.value_or(0), "cgroup memory.max");
   }
   return best;
+}
+
+std::int64_t peak_resident_bytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<std::int64_t>(usage.ru_maxrss) * 1024;  // Linux: KiB
 }
 
 std::int64_t estimated_bytes(std::int64_t particles) {

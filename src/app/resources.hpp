@@ -11,7 +11,7 @@
 namespace sph::app {
 
 /// Bytes one particle costs a run at its peak, all of it counted (see resources.cpp).
-inline constexpr std::int64_t kBytesPerParticle = 640;
+inline constexpr std::int64_t kBytesPerParticle = 384;
 /// What a run needs besides the particles (renderer, libraries, frame queue) [bytes].
 inline constexpr std::int64_t kBaseBytes = std::int64_t{256} << 20;
 
@@ -23,6 +23,10 @@ struct AvailableMemory {
   std::string source;  ///< "MemAvailable", "RLIMIT_AS" or "cgroup memory.max"
 };
 std::optional<AvailableMemory> available_memory();
+
+/// The most memory this process has held resident so far (getrusage's ru_maxrss, the peak
+/// RSS) [bytes]; 0 where it cannot be read.
+std::int64_t peak_resident_bytes();
 
 /// The estimate for `particles`: kBaseBytes + particles x kBytesPerParticle [bytes].
 std::int64_t estimated_bytes(std::int64_t particles);

@@ -683,15 +683,20 @@ int run(const Options& options) {
   summary.relative_momentum_drift = std::hypot(last_row.momentum_x - initial.momentum_x,
                                                last_row.momentum_y - initial.momentum_y) /
                                     momentum_denominator;
+  summary.peak_resident_bytes = sph::app::peak_resident_bytes();
   sph::io::write_run_summary(summary_path, summary);
 
   if (!options.quiet) {
     std::printf(
         "%s: %s, %lld particles, %lld steps to t = %.6g in %.2f s "
-        "(%.3g particle-steps/s, %d threads)\n",
+        "(%.3g particle-steps/s, %d threads; peak memory %.0f MB, %.0f bytes/particle)\n",
         scene.name.c_str(), summary.status.c_str(), static_cast<long long>(particle_count),
         static_cast<long long>(summary.steps), summary.time, wall,
-        summary.particle_steps_per_second, summary.threads);
+        summary.particle_steps_per_second, summary.threads,
+        static_cast<double>(summary.peak_resident_bytes) / 1e6,
+        particle_count > 0
+            ? static_cast<double>(summary.peak_resident_bytes) / static_cast<double>(particle_count)
+            : 0.0);
     std::printf(
         "  energy drift %.3e (relative), momentum drift %.3e, dissipated %.3e; "
         "force-bound violations in %lld of %lld steps\n",

@@ -67,6 +67,14 @@ void write_run_summary(const std::filesystem::path& path, const RunSummary& s) {
     << "  \"last_dt\": " << number(s.last_dt) << ",\n"
     << "  \"wall_seconds\": " << number(s.wall_seconds) << ",\n"
     << "  \"particle_steps_per_second\": " << number(s.particle_steps_per_second) << ",\n"
+    << "  \"ns_per_particle_step\": "
+    << number(s.particle_steps_per_second > 0 ? 1e9 / s.particle_steps_per_second : 0.0) << ",\n"
+    << "  \"peak_resident_bytes\": " << s.peak_resident_bytes << ",\n"
+    << "  \"peak_resident_bytes_per_particle\": "
+    << number(s.particles > 0
+                  ? static_cast<double>(s.peak_resident_bytes) / static_cast<double>(s.particles)
+                  : 0.0)
+    << ",\n"
     << "  \"threads\": " << s.threads << ",\n"
     << "  \"force_evaluations\": " << s.force_evaluations << ",\n"
     << "  \"steps_with_force_violations\": " << s.steps_with_force_violations << ",\n"

@@ -24,6 +24,7 @@ struct RunSummary {
   double last_dt = 0.0;
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
+  std::int64_t peak_resident_bytes = 0;  ///< the process's peak RSS at the end of the run
   int threads = 1;
   std::int64_t force_evaluations = 0;
   std::int64_t steps_with_force_violations = 0;

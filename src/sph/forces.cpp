@@ -123,6 +123,16 @@ template <class T>
   v.copy_to(p, stdx::element_aligned);
 }
 
+/// True when no lane of r2 is inside the kernel's support (r2 >= skip_r2): the whole
+/// block adds exactly zero and may be skipped. skip_r2 is (2h)^2 with a relative margin of
+/// 1e-12, so a skipped pair has q > 2 beyond rounding and the skip changes no bit of a sum.
+[[gnu::always_inline]] inline bool outside_support(double r2, double skip_r2) {
+  return r2 >= skip_r2;
+}
+[[gnu::always_inline]] inline bool outside_support(const Lanes& r2, double skip_r2) {
+  return stdx::all_of(r2 >= Lanes(skip_r2));
+}
+
 /// body(j, T{}) over [j0, j1): blocks of kLanes neighbours from j with T = Lanes, then the
 /// remaining ones with T = double.
 template <class Body>
@@ -169,6 +179,7 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
   const double inv_h = 1.0 / h;
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
   const double gradient_norm = CubicSpline::kSigma / (h * h * h);
+  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // outside_support()
   const double eta2_h2 = model.viscosity.eta2 * h * h;
   const double alpha_c = model.viscosity.alpha * model.sound_speed;
   const double beta = model.viscosity.beta;
@@ -206,6 +217,7 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
                   }();
                   const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
                   const T r2 = dx * dx + dy * dy;
+                  if (outside_support(r2, skip_r2)) return;
                   const T r = sqrt_of(r2);
                   // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
                   const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
@@ -324,6 +336,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   const double h = model_.kernel.smoothing_length();
   const double inv_h = 1.0 / h;
   const double value_norm = CubicSpline::kSigma / (h * h);
+  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // outside_support()
   const double* x = p.x.data();
   const double* y = p.y.data();
   double* __restrict sum = density;
@@ -343,7 +356,9 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
                 for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
                   using T = decltype(lanes);
                   const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
-                  const T w = spline_value(sqrt_of(dx * dx + dy * dy) * inv_h);
+                  const T r2 = dx * dx + dy * dy;
+                  if (outside_support(r2, skip_r2)) return;
+                  const T w = spline_value(sqrt_of(r2) * inv_h);
                   if constexpr (std::is_same_v<T, double>) {
                     scalar_sum += load<T>(mass + j) * w;
                   } else {

@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""End-to-end speed of sph-render on the default scene (issue 5).
+
+Runs `sph-render --no-render` on assets/scenes/taylor_green.toml (summation density,
+isothermal EOS, no viscosity, leapfrog, diagnostics.csv row at every step) for each
+particle count and thread count, each in its own process, and reads from its run.json the
+time-step loop's particle-steps per second (neighbour search, reordering, density, forces,
+integration and diagnostics; start-up and the first and last particle dumps excluded) and
+the process's peak resident memory. Each case is run --repeat times: the fastest run gives
+the speed figure (a load spike on a shared machine only ever slows a run down), the median
+is printed beside it, and the peak memory is the largest of the runs.
+
+Usage: bench/end_to_end.py [--build DIR] [--out FILE.csv] [--particles 10000,40000,...]
+                           [--threads 1,2] [--repeat N] [--work W] [--quick]
+  --particles  nominal counts N: the lattice spacing is 1/sqrt(N) (hex lattice: about
+               1.155 N particles; the CSV holds the actual count)
+  --work W     particle-steps per run (default 2e7): steps = clamp(W / N, 10, 2000)
+  --quick      10000 and 40000 particles, work 2e6, one repeat (the test suite's check)
+Prints one line per case and writes the CSV (default bench/results/end_to_end.csv).
+"""
+
+import argparse
+import csv
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FIELDS = [
+    "nominal_particles", "particles", "threads", "steps", "repeats",
+    "best_particle_steps_per_second", "median_particle_steps_per_second",
+    "best_ns_per_particle_step", "median_ns_per_particle_step",
+    "peak_resident_bytes", "peak_bytes_per_particle", "wall_seconds_best",
+]
+
+
+def parse_list(text):
+    return [int(float(v)) for v in text.split(",") if v.strip()]
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def run_case(render, scene, nominal, threads, steps, work_dir):
+    spacing = 1.0 / round(nominal ** 0.5)
+    out = os.path.join(work_dir, "run")
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [render, scene, "--no-render", "--no-plot", "--quiet",
+           "--set", "particles.spacing=%.17g" % spacing,
+           "--steps", str(steps), "--threads", str(threads), "--out", out]
+    result = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if result.returncode != 0:
+        sys.exit("end_to_end: %s failed (exit %d):\n%s" %
+                 (" ".join(cmd), result.returncode, result.stderr))
+    with open(os.path.join(out, "run.json")) as f:
+        summary = json.load(f)
+    if summary.get("status") != "completed" or summary.get("steps") != steps:
+        sys.exit("end_to_end: run did not complete %d steps: %s" % (steps, summary.get("status")))
+    return summary, cmd
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "end_to_end.csv"))
+    ap.add_argument("--particles", default="10000,40000,160000,640000,1000000")
+    ap.add_argument("--threads", default="1,2")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--work", type=float, default=2e7)
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    if args.quick:
+        args.particles, args.work, args.repeat = "10000,40000", 2e6, 1
+    if args.repeat < 1:
+        sys.exit("end_to_end: --repeat must be >= 1")
+
+    render = os.path.join(args.build, "src", "app", "sph-render")
+    if not os.access(render, os.X_OK):
+        sys.exit("end_to_end: no %s; build first (scripts/build.sh)" % render)
+    scene = os.path.join(ROOT, "assets", "scenes", "taylor_green.toml")
+    counts, thread_counts = parse_list(args.particles), parse_list(args.threads)
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+
+    print("end_to_end: %s, %d CPUs; %s" % (cpu_model(), os.cpu_count(), render))
+    print("%10s %8s %7s %6s %14s %14s %12s %10s" %
+          ("N nominal", "N", "threads", "steps", "best Mps/s", "median Mps/s",
+           "ns/p-step", "B/particle"))
+    rows = []
+    example = None
+    started = time.time()
+    with tempfile.TemporaryDirectory(prefix="sph-end-to-end.") as work_dir:
+        for nominal in counts:
+            steps = int(min(2000, max(10, round(args.work / nominal))))
+            for threads in thread_counts:
+                rates, walls, peak, particles = [], [], 0, 0
+                for _ in range(args.repeat):
+                    summary, cmd = run_case(render, scene, nominal, threads, steps, work_dir)
+                    example = example or cmd
+                    rates.append(summary["particle_steps_per_second"])
+                    walls.append(summary["wall_seconds"])
+                    peak = max(peak, int(summary["peak_resident_bytes"]))
+                    particles = int(summary["particles"])
+                best, median = max(rates), statistics.median(rates)
+                row = {
+                    "nominal_particles": nominal, "particles": particles, "threads": threads,
+                    "steps": steps, "repeats": args.repeat,
+                    "best_particle_steps_per_second": "%.6g" % best,
+                    "median_particle_steps_per_second": "%.6g" % median,
+                    "best_ns_per_particle_step": "%.6g" % (1e9 / best),
+                    "median_ns_per_particle_step": "%.6g" % (1e9 / median),
+                    "peak_resident_bytes": peak,
+                    "peak_bytes_per_particle": "%.6g" % (peak / particles),
+                    "wall_seconds_best": "%.6g" % min(walls),
+                }
+                rows.append(row)
+                print("%10d %8d %7d %6d %14.3f %14.3f %12.1f %10.0f" %
+                      (nominal, particles, threads, steps, best / 1e6, median / 1e6,
+                       1e9 / best, peak / particles), flush=True)
+    with open(args.out, "w", newline="") as f:
+        f.write("# sph2d end-to-end benchmark (bench/end_to_end.py); %s; %d CPUs; %s UTC\n" %
+                (cpu_model(), os.cpu_count(), time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime())))
+        f.write("# one case: %s\n" % " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT)
+                                               else c for c in example))
+        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer.writeheader()
+        writer.writerows(rows)
+    print("end_to_end: %d cases in %.0f s; wrote %s" % (len(rows), time.time() - started, args.out))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,278 @@
+#!/usr/bin/env python3
+"""docs/PERFORMANCE.md and its charts from the benchmark CSVs (issue 5).
+
+Reads bench/end_to_end.py's CSV and, when given, sph_bench's Google Benchmark CSV; writes
+two charts (ns per particle-step against N; thread scaling) and the document, whose every
+number is read from those CSVs. The hand-written part is docs/performance/notes.md,
+included at the end.
+
+Usage: bench/performance_report.py --end-to-end FILE.csv [--parts FILE.csv]
+                                   [--out-dir docs] [--command TEXT]
+"""
+
+import argparse
+import csv
+import io
+import os
+import platform
+import shutil
+import subprocess
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# The issue's targets (issue 5) and the peer figures it quotes for this machine.
+TARGET_2T, TARGET_1T = 10e6, 5e6
+LAMMPS_1T, LAMMPS_2T = 2.7e6, 5.3e6
+RATIO_LIMIT, BYTES_LIMIT, SCALING_TARGET = 1.3, 200.0, 1.8
+
+
+def read_csv(path):
+    """Rows of a CSV, skipping leading '#' comment lines; the comments are returned too."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    comments = [ln[1:].strip() for ln in lines if ln.startswith("#")]
+    body = "\n".join(ln for ln in lines if not ln.startswith("#"))
+    return list(csv.DictReader(io.StringIO(body))), comments
+
+
+def read_parts(path):
+    """sph_bench --benchmark_out_format=csv: skips the context lines before the header."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("name,"))
+    return list(csv.DictReader(io.StringIO("\n".join(lines[start:]))))
+
+
+def fmt(v, digits=3):
+    return "%.*g" % (digits, v)
+
+
+def machine():
+    model, cores = "unknown CPU", os.cpu_count()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+        with open("/proc/meminfo") as f:
+            mem = int(f.readline().split()[1]) / 2 ** 20
+    except OSError:
+        mem = 0
+    flags = ""
+    try:
+        with open("/proc/cpuinfo") as f:
+            text = f.read()
+        simd = [x for x in ("avx512f", "avx2", "sse4_2") if " %s " % x in text]
+        flags = ", widest SIMD: %s" % simd[0] if simd else ""
+    except OSError:
+        pass
+    gcc = subprocess.run(["g++", "--version"], stdout=subprocess.PIPE, text=True).stdout
+    gcc = gcc.splitlines()[0] if gcc else "g++ unknown"
+    return "%s, %d CPUs, %.0f GiB%s; %s; Linux %s" % (model, cores, mem, flags, gcc,
+                                                      platform.release())
+
+
+def commit():
+    r = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                       stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    return r.stdout.strip() or "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--end-to-end", required=True)
+    ap.add_argument("--parts")
+    ap.add_argument("--out-dir", default=os.path.join(ROOT, "docs"))
+    ap.add_argument("--command", default="bench/performance.sh")
+    args = ap.parse_args()
+
+    rows, comments = read_csv(args.end_to_end)
+    for r in rows:
+        for k in ("nominal_particles", "particles", "threads", "steps", "repeats",
+                  "peak_resident_bytes"):
+            r[k] = int(r[k])
+        for k in ("best_particle_steps_per_second", "median_particle_steps_per_second",
+                  "best_ns_per_particle_step", "median_ns_per_particle_step",
+                  "peak_bytes_per_particle"):
+            r[k] = float(r[k])
+    figdir = os.path.join(args.out_dir, "performance")
+    os.makedirs(figdir, exist_ok=True)
+    shutil.copyfile(args.end_to_end, os.path.join(figdir, "end_to_end.csv"))
+    if args.parts:
+        shutil.copyfile(args.parts, os.path.join(figdir, "sph_bench.csv"))
+
+    threads = sorted({r["threads"] for r in rows})
+    by = {(r["nominal_particles"], r["threads"]): r for r in rows}
+    counts = sorted({r["nominal_particles"] for r in rows})
+
+    # Chart 1: ns per particle-step against N.
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for t in threads:
+        sel = [by[(n, t)] for n in counts if (n, t) in by]
+        ax.plot([r["particles"] for r in sel], [r["best_ns_per_particle_step"] for r in sel],
+                "o-", label="%d thread%s (fastest of %d)" % (t, "s" if t > 1 else "",
+                                                              sel[0]["repeats"]))
+        ax.plot([r["particles"] for r in sel], [r["median_ns_per_particle_step"] for r in sel],
+                "x", color=ax.lines[-1].get_color(), alpha=0.6,
+                label="%d thread%s, median" % (t, "s" if t > 1 else ""))
+    for rate, name in ((LAMMPS_1T, "LAMMPS SPH, 1 core"), (LAMMPS_2T, "LAMMPS SPH, 2 cores")):
+        ax.axhline(1e9 / rate, ls=":", color="grey")
+        ax.text(min(r["particles"] for r in rows), 1e9 / rate,
+                " " + name + " (issue 5, 160k)", va="bottom", fontsize=7, color="grey")
+    ax.set_xscale("log")
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel("particles N")
+    ax.set_ylabel("ns per particle-step (lower is better)")
+    ax.set_title("sph-render end to end, default scene, rendering off", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figdir, "ns_per_particle_step.png"), dpi=110)
+    plt.close(fig)
+
+    # Chart 2: thread scaling.
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    if len(threads) > 1:
+        base = threads[0]
+        for t in threads[1:]:
+            ns = [n for n in counts if (n, t) in by and (n, base) in by]
+            ax.plot([by[(n, t)]["particles"] for n in ns],
+                    [by[(n, t)]["best_particle_steps_per_second"] /
+                     by[(n, base)]["best_particle_steps_per_second"] for n in ns],
+                    "o-", label="%d threads / %d" % (t, base))
+        ax.axhline(SCALING_TARGET, ls="--", color="grey", label="target %.1fx" % SCALING_TARGET)
+        ax.axhline(threads[-1], ls=":", color="grey", label="ideal %dx" % threads[-1])
+    ax.set_xscale("log")
+    ax.set_ylim(0, max(threads) + 0.3)
+    ax.set_xlabel("particles N")
+    ax.set_ylabel("speed-up")
+    ax.set_title("Thread scaling (fastest runs)", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figdir, "thread_scaling.png"), dpi=110)
+    plt.close(fig)
+
+    # Targets, each read from the rows.
+    def rate(n, t):
+        return by[(n, t)]["best_particle_steps_per_second"] if (n, t) in by else None
+
+    targets = []
+    mid, small, large = 160000, 40000, 1000000
+    for t, goal in ((2, TARGET_2T), (1, TARGET_1T)):
+        v = rate(mid, t)
+        if v is not None:
+            targets.append(("160k particles, %d thread%s: particle-steps/s" % (t, "s" * (t > 1)),
+                            ">= %s" % fmt(goal), fmt(v), v >= goal))
+    for t in threads:
+        if (small, t) in by and (large, t) in by:
+            q = by[(large, t)]["best_ns_per_particle_step"] / by[(small, t)]["best_ns_per_particle_step"]
+            targets.append(("ns/particle-step at 1M over 40k, %d thread%s" % (t, "s" * (t > 1)),
+                            "<= %.1f" % RATIO_LIMIT, "%.2f" % q, q <= RATIO_LIMIT))
+    large_rows = [r for r in rows if r["nominal_particles"] == large]
+    if large_rows:
+        b = max(r["peak_bytes_per_particle"] for r in large_rows)
+        targets.append(("peak RSS per particle at 1M", "<= %.0f B" % BYTES_LIMIT, "%.0f B" % b,
+                        b <= BYTES_LIMIT))
+    if rate(mid, 1) and rate(mid, 2):
+        s = rate(mid, 2) / rate(mid, 1)
+        targets.append(("2 threads over 1 at 160k", ">= %.1f" % SCALING_TARGET, "%.2f" % s,
+                        s >= SCALING_TARGET))
+    for t, peer in ((1, LAMMPS_1T), (2, LAMMPS_2T)):
+        v = rate(mid, t)
+        if v is not None:
+            targets.append(("160k, %d thread%s, over LAMMPS SPH (%s)" % (t, "s" * (t > 1), fmt(peer)),
+                            ">= 2", "%.2f" % (v / peer), v / peer >= 2))
+
+    out = []
+    w = out.append
+    w("# Performance")
+    w("")
+    w("Generated by `%s` on %s UTC, commit %s. Every number below is read from the CSVs in "
+      "[performance/](performance/) that the same command wrote; do not edit this file by hand "
+      "(the notes at the end live in `docs/performance/notes.md`)." %
+      (args.command, time.strftime("%Y-%m-%d %H:%M", time.gmtime()), commit()))
+    w("")
+    w("Machine: %s. Portable release build (`scripts/build.sh`: -O3, baseline x86-64, 2 SIMD "
+      "lanes)." % machine())
+    w("")
+    for c in comments:
+        w("- %s" % c.replace("|", "\\|"))
+    w("")
+    w("The case: `assets/scenes/taylor_green.toml` (summation density, isothermal EOS, no "
+      "viscosity, leapfrog, a diagnostics.csv row every step), lattice spacing 1/sqrt(N) on its "
+      "hex lattice (so about 1.155 N particles), `--no-render`. Particle-steps per second are "
+      "run.json's: the time-step loop, from the first step to the last (neighbour search, "
+      "reordering, density, forces, integration, the divergence check, diagnostics); start-up "
+      "and the first and last particle dumps are outside it. Peak memory is the process's peak "
+      "RSS (getrusage), start-up, libraries and the dumps included.")
+    w("")
+    if targets:
+        w("## Targets (issue 5)")
+        w("")
+        w("| target | goal | measured | met |")
+        w("|---|---|---|---|")
+        for name, goal, got, ok in targets:
+            w("| %s | %s | %s | %s |" % (name, goal, got, "yes" if ok else "**no**"))
+        w("")
+        w("The LAMMPS figures (2.7 million particle-steps/s on one core, 5.3 on two, 160,000 "
+          "particles) are the issue's, measured on this kind of machine; LAMMPS is not run here.")
+        w("")
+    w("## End to end")
+    w("")
+    w("![ns per particle-step against N](performance/ns_per_particle_step.png)")
+    w("")
+    w("![thread scaling](performance/thread_scaling.png)")
+    w("")
+    w("| N nominal | particles | threads | steps | runs | particle-steps/s (fastest) | (median) "
+      "| ns/particle-step (fastest) | peak RSS | bytes/particle |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
+    for r in sorted(rows, key=lambda r: (r["nominal_particles"], r["threads"])):
+        w("| %d | %d | %d | %d | %d | %s | %s | %.1f | %.0f MB | %.0f |" %
+          (r["nominal_particles"], r["particles"], r["threads"], r["steps"], r["repeats"],
+           fmt(r["best_particle_steps_per_second"]), fmt(r["median_particle_steps_per_second"]),
+           r["best_ns_per_particle_step"], r["peak_resident_bytes"] / 1e6,
+           r["peak_bytes_per_particle"]))
+    w("")
+    if args.parts:
+        parts = read_parts(args.parts)
+        w("## The parts (Google Benchmark, `build/bench/sph_bench`)")
+        w("")
+        w("One pass of each part over all particles, real time; ns per particle = 1e9 / "
+          "items_per_second. A step is the leapfrog step of the end-to-end runs, diagnostics "
+          "excluded.")
+        w("")
+        w("| part | particles | threads | ns per particle | million particles/s |")
+        w("|---|---|---|---|---|")
+        for p in parts:
+            if p.get("error_occurred") == "true" or not p.get("items_per_second"):
+                continue
+            name = p["name"].split("/")
+            part = name[0].replace("BM_", "")
+            t = next((x.split(":")[1] for x in name if x.startswith("threads:")), "?")
+            items = float(p["items_per_second"])
+            count = p.get("particles") or next(
+                (x.split(":")[1] for x in name if x.startswith("particles:")), "?")
+            count = "%d" % float(count) if count not in ("", "?") else count
+            w("| %s | %s | %s | %.1f | %.2f |" % (part, count, t, 1e9 / items, items / 1e6))
+        w("")
+    notes = os.path.join(args.out_dir, "performance", "notes.md")
+    if os.path.exists(notes):
+        with open(notes) as f:
+            w(f.read().rstrip())
+        w("")
+    with open(os.path.join(args.out_dir, "PERFORMANCE.md"), "w") as f:
+        f.write("\n".join(out))
+    print("performance_report: wrote %s and %s" % (os.path.join(args.out_dir, "PERFORMANCE.md"),
+                                                   figdir))
+
+
+if __name__ == "__main__":
+    main()
