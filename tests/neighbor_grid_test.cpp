@@ -178,6 +178,48 @@ TEST(NeighborGrid, ForwardStencilVisitsEachPairOnceAndRowGroupsAreDisjoint) {
 // (not minimum-image) search, with zero shift, in a closed box and in a channel periodic in
 // x only; points on the closed edges included (wall particles sit there), and boxes
 // narrower than 3 support radii along the closed axis are accepted.
+// Where stencil_advances(cx) says so, the stencil and the forward stencil of a cell are
+// exactly those of the cell before it in its row moved one cell along x (the sweeps rely on
+// it), on periodic and closed axes and for every subdivision; and it says so for every
+// column but the 2s + 1 at the row's ends.
+TEST(NeighborGrid, StencilAdvancesAlongARowAwayFromTheEdges) {
+  auto same = [](const Stencil& a, const Stencil& b) {
+    if (a.size() != b.size()) return false;
+    for (int k = 0; k < a.size(); ++k) {
+      const StencilSegment &p = a.begin()[k], &q = b.begin()[k];
+      if (p.first_cell != q.first_cell || p.last_cell != q.last_cell || p.shift_x != q.shift_x ||
+          p.shift_y != q.shift_y) {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (const bool periodic : {true, false}) {
+    Domain d;
+    d.width = 1.3;
+    d.height = 0.9;
+    d.periodic_x = d.periodic_y = periodic;
+    for (const int subdivision : {1, 2, 3, 4}) {
+      const NeighborGrid grid(d, 0.1, subdivision);
+      int advancing = 0;
+      for (int cy = 0; cy < grid.cells_y(); ++cy) {
+        for (int cx = 1; cx < grid.cells_x(); ++cx) {
+          if (!grid.stencil_advances(cx)) continue;
+          if (cy == 0) ++advancing;
+          const auto cell = static_cast<std::uint32_t>(cy * grid.cells_x() + cx);
+          Stencil forward = grid.forward_stencil(cell - 1), full = grid.stencil(cell - 1);
+          forward.advance();
+          full.advance();
+          EXPECT_TRUE(same(forward, grid.forward_stencil(cell))) << cx << "," << cy;
+          EXPECT_TRUE(same(full, grid.stencil(cell))) << cx << "," << cy;
+        }
+      }
+      EXPECT_EQ(advancing, grid.cells_x() - 2 * subdivision - 1)
+          << "periodic " << periodic << ", s " << subdivision;
+    }
+  }
+}
+
 TEST(NeighborGrid, ClosedAxesHaveNoWrap) {
   std::mt19937_64 random(99);
   for (const bool periodic_x : {false, true}) {

@@ -36,6 +36,8 @@ void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
 /// write disjoint rows), the groups one after another, and the cells of a row in order.
 /// So each particle's entries receive the same additions in the same order for any
 /// number of threads.
+/// body(cell, forward stencil of cell) is called for every cell; the stencil is computed
+/// at a row's ends and advanced by one cell elsewhere (NeighborGrid::stencil_advances).
 /// Each thread calls its own copy of `body`: a body that captures its pointers and
 /// constants by value then holds them in registers, rather than reloading them through
 /// references at every pair.
@@ -50,8 +52,16 @@ void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& bo
 #pragma omp for schedule(static)
       for (std::int64_t k = 0; k < count; ++k) {
         const int cy = rows[static_cast<std::size_t>(k)];
-        for (int cx = 0; cx < cells_x; ++cx)
-          local(static_cast<std::uint32_t>(cy * cells_x + cx));
+        Stencil stencil;
+        for (int cx = 0; cx < cells_x; ++cx) {
+          const auto cell = static_cast<std::uint32_t>(cy * cells_x + cx);
+          if (cx > 0 && grid.stencil_advances(cx)) {
+            stencil.advance();
+          } else {
+            stencil = grid.forward_stencil(cell);
+          }
+          local(cell, stencil);
+        }
       }
     }
   }
@@ -194,8 +204,8 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
   }
 
   for_each_cell_forward(
-      grid, model.threads, [ =, &grid ](std::uint32_t cell) __attribute__((always_inline)) {
-        const Stencil stencil = grid.forward_stencil(cell);
+      grid, model.threads,
+      [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
         for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
           const double xi = x[i], yi = y[i], mi = mass[i];
           const double pi_over_rho2 = p_over_rho2[i];
@@ -345,8 +355,8 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   for (std::int64_t k = 0; k < n; ++k)
     sum[k] = mass[k];
   for_each_cell_forward(
-      grid, model_.threads, [ =, &grid ](std::uint32_t cell) __attribute__((always_inline)) {
-        const Stencil stencil = grid.forward_stencil(cell);
+      grid, model_.threads,
+      [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
         for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
           const double xi = x[i], yi = y[i], mi = mass[i];
           Lanes vector_sum(0.0);

@@ -50,6 +50,14 @@ class Stencil {
   const StencilSegment* end() const { return segment_.data() + count_; }
   int size() const { return count_; }
   void add(const StencilSegment& s) { segment_[static_cast<std::size_t>(count_++)] = s; }
+  /// Moves every segment one cell along x: the stencil of the next cell of a row, where
+  /// NeighborGrid::stencil_advances says it is.
+  void advance() {
+    for (int k = 0; k < count_; ++k) {
+      ++segment_[static_cast<std::size_t>(k)].first_cell;
+      ++segment_[static_cast<std::size_t>(k)].last_cell;
+    }
+  }
 
  private:
   std::array<StencilSegment, static_cast<std::size_t>(kMaxSegments)> segment_{};
@@ -93,6 +101,14 @@ class NeighborGrid {
   /// segment always begins with `cell` itself (shift 0): a pair loop starts it at the
   /// particle after i, so that pairs inside the cell are visited once too.
   Stencil forward_stencil(std::uint32_t cell) const;
+
+  /// True when the stencil (and the forward stencil) of the cell in column cx is that of
+  /// column cx - 1 of the same row advanced by one cell (Stencil::advance): neither reaches
+  /// an x edge, where a segment wraps or is clipped. Lets a sweep along a row skip most
+  /// stencil computations.
+  bool stencil_advances(int cx) const {
+    return cx - 1 - subdivision_ >= 0 && cx + subdivision_ <= cells_x_ - 1;
+  }
 
   /// Rows of cells grouped so that the forward stencils of different rows in one group
   /// reach disjoint rows (rows cy .. cy+s, wrapped along a periodic y): rows of one group
