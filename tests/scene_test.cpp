@@ -72,6 +72,11 @@ void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.sim.time.force_factor, b.sim.time.force_factor);
   EXPECT_EQ(a.sim.time.t_end, b.sim.time.t_end);
   EXPECT_EQ(a.sim.divergence.max_density_deviation, b.sim.divergence.max_density_deviation);
+  EXPECT_EQ(a.sim.shifting.coefficient, b.sim.shifting.coefficient);
+  EXPECT_EQ(a.sim.shifting.anti_clumping, b.sim.shifting.anti_clumping);
+  EXPECT_EQ(a.sim.shifting.anti_clumping_exponent, b.sim.shifting.anti_clumping_exponent);
+  EXPECT_EQ(a.sim.shifting.max_shift, b.sim.shifting.max_shift);
+  EXPECT_EQ(a.sim.shifting.correct_velocity, b.sim.shifting.correct_velocity);
   EXPECT_EQ(a.sim.smoothing_length, b.sim.smoothing_length);
   EXPECT_EQ(a.lattice.lattice, b.lattice.lattice);
   EXPECT_EQ(a.lattice.spacing, b.lattice.spacing);
@@ -244,6 +249,11 @@ TEST(Defaults, AreTheDocumentedOnes) {
   EXPECT_EQ(scene.sim.time.force_factor, 0.25);
   EXPECT_EQ(scene.sim.time.t_end, 1.0);
   EXPECT_EQ(scene.sim.divergence.max_density_deviation, 0.5);
+  EXPECT_FALSE(scene.sim.shifting.active());  // particle shifting is off unless a scene sets it
+  EXPECT_EQ(scene.sim.shifting.anti_clumping, 0.2);
+  EXPECT_EQ(scene.sim.shifting.anti_clumping_exponent, 4.0);
+  EXPECT_EQ(scene.sim.shifting.max_shift, 0.1);
+  EXPECT_TRUE(scene.sim.shifting.correct_velocity);
   EXPECT_EQ(scene.output.csv_every, 1);
   EXPECT_EQ(scene.output.dump_every, 0);
   EXPECT_EQ(scene.output.fps, 30.0);
@@ -345,6 +355,36 @@ TEST(Overrides, ValuesGetTheSameChecksAsTheFile) {
       << bad_expression;
 }
 
+// Particle shifting (docs/SCENES.md [shifting]): each bad value is refused at its key, and
+// the combinations the core does not support are refused at shifting.coefficient.
+TEST(Overrides, ShiftingValuesAreChecked) {
+  const auto tg = scene_path("taylor_green");
+  EXPECT_EQ(load_error(tg, {"shifting.coefficient=-1"}),
+            "--set shifting.coefficient=-1: must be >= 0, got -1");
+  EXPECT_EQ(load_error(tg, {"shifting.anti_clumping=-0.5"}),
+            "--set shifting.anti_clumping=-0.5: must be >= 0, got -0.5");
+  EXPECT_EQ(load_error(tg, {"shifting.anti_clumping_exponent=0"}),
+            "--set shifting.anti_clumping_exponent=0: must be > 0, got 0");
+  EXPECT_EQ(load_error(tg, {"shifting.max_shift=0.6"}),
+            "--set shifting.max_shift=0.6: must lie in (0, 0.5], got 0.6");
+  EXPECT_EQ(
+      load_error(tg, {"shifting.correct_velocity=1"}),
+      "--set shifting.correct_velocity=1: expected a boolean (true or false), got an integer");
+  const std::string continuity =
+      load_error(tg, {"shifting.coefficient=2", "fluid.density=continuity"});
+  EXPECT_NE(continuity.find("shifting.coefficient"), std::string::npos) << continuity;
+  EXPECT_NE(continuity.find("needs fluid.density = \"summation\""), std::string::npos)
+      << continuity;
+  const std::string walls = load_error(
+      tg,
+      {"domain.periodic_y=false", "walls.sides=[\"bottom\", \"top\"]", "shifting.coefficient=2"});
+  EXPECT_NE(walls.find("shifting.coefficient"), std::string::npos) << walls;
+  EXPECT_NE(walls.find("wall-free (periodic) fluid only"), std::string::npos) << walls;
+  // Off (coefficient 0), the other keys are still checked but nothing else is required.
+  EXPECT_EQ(load_error(tg, {"fluid.density=continuity", "shifting.anti_clumping=0"}), "");
+  EXPECT_EQ(load_error(tg, {"shifting.coefficient=2"}), "");
+}
+
 TEST(Overrides, NeedAnEqualsSign) {
   EXPECT_EQ(load_error(scene_path("taylor_green"), {"time.cfl"}),
             "--set time.cfl: expected group.key=value");
@@ -360,6 +400,12 @@ TEST(Overrides, RoundTripThroughToToml) {
   const Scene again =
       sph::scene::load_scene(write_file("overridden.toml", sph::scene::to_toml(scene)));
   expect_same_scene(scene, again);
+  const Scene shifted = sph::scene::load_scene(
+      scene_path("taylor_green"),
+      {"shifting.coefficient=2.5", "shifting.anti_clumping=0.1", "shifting.max_shift=0.05",
+       "shifting.correct_velocity=false", "shifting.anti_clumping_exponent=3"});
+  expect_same_scene(
+      shifted, sph::scene::load_scene(write_file("shifted.toml", sph::scene::to_toml(shifted))));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -516,6 +516,12 @@ int run(const Options& options) {
                              : summary.terms.walls                        ? "walls"
                                                                           : "gravity") +
                             " exchange momentum with the fluid; the drift is their impulse";
+  } else if (summary.terms.particle_shifting && scene.sim.shifting.correct_velocity) {
+    // The Taylor correction (shifting.hpp) changes each velocity on its own, not in pairs.
+    summary.momentum_conserved = false;
+    summary.momentum_note =
+        "not conserved: particle shifting's velocity correction (dr . grad) v is not "
+        "antisymmetric in pairs; the drift is its truncation error";
   }
   summary.fps = render ? scene.output.fps : 0.0;
   const fs::path summary_path = options.out / "run.json";

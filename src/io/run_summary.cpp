@@ -81,7 +81,7 @@ void write_run_summary(const std::filesystem::path& path, const RunSummary& s) {
     << ", \"continuity_density\": " << boolean(s.terms.continuity_density)
     << ", \"adaptive_time_step\": " << boolean(s.terms.adaptive_time_step)
     << ", \"walls\": " << boolean(s.terms.walls) << ", \"gravity\": " << boolean(s.terms.gravity)
-    << "},\n"
+    << ", \"particle_shifting\": " << boolean(s.terms.particle_shifting) << "},\n"
     << "  \"scene_toml\": " << json_string(s.scene_toml) << "\n"
     << "}\n";
   write_file_atomically(path, j.str());

@@ -71,6 +71,11 @@ constexpr std::array known_keys{
     KeySpec{"walls.p1", KeyKind::number},
     KeySpec{"walls.p2", KeyKind::number},
     KeySpec{"walls.in_density", KeyKind::boolean},
+    KeySpec{"shifting.coefficient", KeyKind::number},
+    KeySpec{"shifting.anti_clumping", KeyKind::number},
+    KeySpec{"shifting.anti_clumping_exponent", KeyKind::number},
+    KeySpec{"shifting.max_shift", KeyKind::number},
+    KeySpec{"shifting.correct_velocity", KeyKind::boolean},
     KeySpec{"time.integrator", KeyKind::text},
     KeySpec{"time.cfl", KeyKind::number},
     KeySpec{"time.adaptive", KeyKind::boolean},
@@ -845,6 +850,38 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
   scene.sim.smoothing_length = sim.smoothing_length;
 }
 
+/// The [shifting] group (particle shifting, off unless coefficient > 0).
+void read_shifting(const SceneReader& reader, Scene& scene) {
+  ShiftingParams& shift = scene.sim.shifting;
+  shift.coefficient = reader.number("shifting.coefficient", shift.coefficient);
+  reader.require(shift.coefficient >= 0.0, "shifting.coefficient", "must be >= 0",
+                 shift.coefficient);
+  shift.anti_clumping = reader.number("shifting.anti_clumping", shift.anti_clumping);
+  reader.require(shift.anti_clumping >= 0.0, "shifting.anti_clumping", "must be >= 0",
+                 shift.anti_clumping);
+  shift.anti_clumping_exponent =
+      reader.number("shifting.anti_clumping_exponent", shift.anti_clumping_exponent);
+  reader.require(shift.anti_clumping_exponent > 0.0, "shifting.anti_clumping_exponent",
+                 "must be > 0", shift.anti_clumping_exponent);
+  shift.max_shift = reader.number("shifting.max_shift", shift.max_shift);
+  reader.require(shift.max_shift > 0.0 && shift.max_shift <= 0.5, "shifting.max_shift",
+                 "must lie in (0, 0.5]", shift.max_shift);
+  shift.correct_velocity = reader.boolean("shifting.correct_velocity", shift.correct_velocity);
+  if (!shift.active()) return;
+  // The core's own limits (simulation.cpp), reported here at the key.
+  if (scene.sim.fluid.density != DensityMethod::summation) {
+    reader.fail("shifting.coefficient",
+                "needs fluid.density = \"summation\" (the shift does "
+                "not correct an integrated density)");
+  }
+  const WallLayout& walls = scene.walls;
+  if (walls.left || walls.right || walls.bottom || walls.top || !walls.segments.empty()) {
+    reader.fail("shifting.coefficient",
+                "is for wall-free (periodic) fluid only: at a wall or free surface the "
+                "concentration gradient would push particles out");
+  }
+}
+
 /// The [walls] group, with the defaults that depend on the fitted spacing dx and on c0.
 void read_walls(const SceneReader& reader, Scene& scene, double dx, double h) {
   const Domain& domain = scene.sim.domain;
@@ -1035,6 +1072,7 @@ Scene read_scene(const SceneReader& reader, const std::filesystem::path& file,
   const double h = lattice.h_over_dx * layout.spacing;
   const double support = 2.0 * h;
   read_walls(reader, scene, layout.spacing, h);
+  read_shifting(reader, scene);
   // Only a periodic axis needs the 3 cells (a closed one has no wrap).
   if ((domain.periodic_x && std::floor(domain.width / support) < 3.0) ||
       (domain.periodic_y && std::floor(domain.height / support) < 3.0)) {
@@ -1235,6 +1273,13 @@ std::string to_toml(const Scene& scene) {
     line("p2", toml_float(sim.walls.exponent_2));
     line("in_density", boolean(sim.walls.in_density));
   }
+
+  out << "\n[shifting]\n";
+  line("coefficient", toml_float(sim.shifting.coefficient));
+  line("anti_clumping", toml_float(sim.shifting.anti_clumping));
+  line("anti_clumping_exponent", toml_float(sim.shifting.anti_clumping_exponent));
+  line("max_shift", toml_float(sim.shifting.max_shift));
+  line("correct_velocity", boolean(sim.shifting.correct_velocity));
 
   out << "\n[time]\n";
   line("integrator", text(name_of(sim.time.integrator, integrator_choices)));

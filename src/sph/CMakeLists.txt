@@ -5,6 +5,7 @@ add_library(sph_core
   particles.cpp
   diagnostics.cpp
   forces.cpp
+  shifting.cpp
   simulation.cpp
   walls.cpp
 )

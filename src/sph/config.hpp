@@ -139,6 +139,21 @@ struct DivergenceParams {
   double max_density_deviation = 0.5;
 };
 
+/// Particle shifting (shifting.hpp, docs/NUMERICS.md "Particle shifting"): after each step's
+/// position update every fluid particle moves by
+///     dr_i = -A h U dt sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij,   |dr_i| <= max_shift h,
+/// U = max_i |v_i|, V_j = m_j / rho_j, dx_i = sqrt(m_i / rho0) (Sun et al. 2017 eq. 7 with
+/// A = 4), and its velocity gains (dr_i . grad) v_i (Lind et al. 2012). coefficient = 0 is
+/// off. Not conservative: total energy and momentum drift at the truncation-error level.
+struct ShiftingParams {
+  double coefficient = 0.0;           ///< A [-]; 0 = off (Sun et al. 2017: 4)
+  double anti_clumping = 0.2;         ///< R [-] (Sun et al. 2017: 0.2)
+  double anti_clumping_exponent = 4;  ///< n [-] (Sun et al. 2017: 4)
+  double max_shift = 0.1;             ///< cap on |dr_i|, in units of h [-]
+  bool correct_velocity = true;       ///< add (dr_i . grad) v_i to v_i
+  bool active() const { return coefficient > 0.0; }
+};
+
 /// Everything the core needs to advance a state.
 struct SimulationParams {
   Domain domain;
@@ -146,6 +161,7 @@ struct SimulationParams {
   TimeParams time;
   DivergenceParams divergence;
   WallParams walls;                 ///< used when the particles include walls
+  ShiftingParams shifting;          ///< off by default
   double smoothing_length = 0.026;  ///< h [length]; set from LatticeParams by the lattice builder
   int threads = 0;                  ///< OpenMP threads; 0 = the OpenMP default
 };

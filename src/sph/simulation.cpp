@@ -8,6 +8,7 @@
 
 #include "forces.hpp"
 #include "neighbor_grid.hpp"
+#include "shifting.hpp"
 #include "walls.hpp"
 
 #include "parallel.hpp"
@@ -63,6 +64,21 @@ void check_params(const SimulationParams& p, const Particles& particles) {
       !(p.fluid.viscosity.eta2 > 0.0)) {
     fail("viscosity needs alpha >= 0, beta >= 0, eta2 > 0");
   }
+  const ShiftingParams& shift = p.shifting;
+  if (!(shift.coefficient >= 0.0 && std::isfinite(shift.coefficient)) ||
+      !(shift.anti_clumping >= 0.0 && std::isfinite(shift.anti_clumping)) ||
+      !(shift.anti_clumping_exponent > 0.0 && std::isfinite(shift.anti_clumping_exponent)) ||
+      !(shift.max_shift > 0.0 && shift.max_shift <= 0.5)) {
+    fail(
+        "shifting needs coefficient >= 0, anti_clumping >= 0, exponent > 0, max_shift in (0, 0.5]");
+  }
+  if (shift.active()) {
+    // The shift moves particles down the concentration gradient: with continuity density the
+    // density would need its own correction, and at a wall or free surface (where the
+    // concentration drops) it would push particles out; neither is implemented.
+    if (p.fluid.density != DensityMethod::summation) fail("shifting needs summation density");
+    if (walls) fail("shifting is for wall-free (periodic) fluid only");
+  }
   if (particles.size() == 0) fail("no particles");
   if (particles.size() >= std::numeric_limits<std::uint32_t>::max()) fail("too many particles");
 }
@@ -111,6 +127,7 @@ struct Simulation::Impl {
   ForceModel model;
   ForceEvaluator evaluator;
   NeighborGrid grid;
+  ParticleShifter shifter;
 
   // State at the start of a multi-stage step.
   std::vector<double> x0, y0, vx0, vy0, density0, ax0, ay0, density_rate0;
@@ -143,7 +160,8 @@ struct Simulation::Impl {
               p.fluid.gravity_x,
               p.fluid.gravity_y},
         evaluator(model),
-        grid(p.domain, CubicSpline(p.smoothing_length).support_radius()) {
+        grid(p.domain, CubicSpline(p.smoothing_length).support_radius()),
+        shifter(p.shifting, p.smoothing_length, p.fluid.rest_density, p.threads) {
     setup_walls();
   }
 
@@ -290,6 +308,17 @@ struct Simulation::Impl {
     ++evaluations;
   }
 
+  /// Particle shifting (ShiftingParams) at a step's new positions, before the evaluation
+  /// there: the grid is built and the arrays sorted first, as the shifter reads them in
+  /// cell order; (extra_vx, extra_vy) is a second velocity of the stage to correct as well
+  /// (sorted along, being one of the integrator's copies).
+  void shift(double dt, double* extra_vx = nullptr, double* extra_vy = nullptr) {
+    if (!params.shifting.active()) return;
+    wrap_positions();
+    build_grid_and_sort();
+    shifter.apply(particles, fluid, grid, dt, extra_vx, extra_vy);
+  }
+
   double courant_dt() const {
     // (S-25) Courant: dt = C h / c.
     const double dt = params.time.cfl * params.smoothing_length / params.fluid.sound_speed;
@@ -369,6 +398,7 @@ struct Simulation::Impl {
       if (continuity()) p.density[i] += p.density_rate[i] * dt;
     }
     dissipated += heat_start * dt;
+    shift(dt);
     evaluate();
   }
 
@@ -386,6 +416,7 @@ struct Simulation::Impl {
       if (continuity()) p.density[i] += p.density_rate[i] * dt;
     }
     dissipated += heat_start * dt;
+    shift(dt);
     evaluate();
   }
 
@@ -416,6 +447,7 @@ struct Simulation::Impl {
       if (continuity()) p.density[i] = density0[i] + p.density_rate[i] * dt;
     }
     dissipated += heat_mid * dt;
+    shift(dt);
     evaluate();  // a(n+1), the next step's start
   }
 
@@ -436,6 +468,7 @@ struct Simulation::Impl {
         p.x[i] += p.vx[i] * dt;  // drift
         p.y[i] += p.vy[i] * dt;
       }
+      shift(dt);
       evaluate();
       for (std::size_t i = 0; i < n; ++i) {
         p.vx[i] += p.ax[i] * half;  // kick
@@ -459,6 +492,7 @@ struct Simulation::Impl {
         p.density[i] = density0[i] + p.density_rate[i] * half;
       }
     }
+    shift(dt, vx0.data(), vy0.data());
     evaluate();
     for (std::size_t i = 0; i < n; ++i) {
       p.vx[i] = vx0[i] + p.ax[i] * half;  // kick
@@ -590,6 +624,7 @@ ActiveTerms Simulation::active_terms() const {
   terms.adaptive_time_step = impl_->params.time.adaptive;
   terms.walls = impl_->fluid < impl_->particles.size();
   terms.gravity = impl_->params.fluid.has_gravity();
+  terms.particle_shifting = impl_->params.shifting.active();
   return terms;
 }
 

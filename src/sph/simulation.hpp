@@ -23,6 +23,7 @@ struct ActiveTerms {
   bool adaptive_time_step = false;
   bool walls = false;
   bool gravity = false;
+  bool particle_shifting = false;
 };
 
 /// Everything a Simulation carries from one step to the next: restoring it continues the run

@@ -1,0 +1,67 @@
+#pragma once
+/// \file shifting.hpp
+/// Particle shifting (docs/NUMERICS.md "Particle shifting"): after each step's position
+/// update, every fluid particle moves by a small displacement down the gradient of the
+/// particle concentration, which keeps the arrangement regular where the flow stretches it
+/// (the stagnation points of the Taylor-Green vortex), and its velocity is corrected by the
+/// first-order Taylor expansion of the velocity field to the new position.
+///
+///   dr_i = -D sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij          (shift)
+///   D    = A h U dt,  U = max_i |v_i|                                 (diffusion coefficient)
+///   |dr_i| <= max_shift h                                            (cap)
+///   v_i <- v_i + (dr_i . grad) v_i,
+///   grad v_i = [sum_j V_j (v_j - v_i) (x) grad_i W_ij] L_i,
+///   L_i = [sum_j V_j (r_j - r_i) (x) grad_i W_ij]^-1                   (Taylor correction)
+///
+/// with V_j = m_j / rho_j and dx_i = sqrt(m_i / rho0). The shift is Sun et al. (2017) eq. 7,
+/// dr = -CFL Ma (2h)^2 sum_j [...], whose CFL Ma = U dt / h makes A = 4 (R = 0.2, n = 4
+/// below their eq. 9; the anti-clumping term after Monaghan (2000)); it is the Fickian
+/// shift dr = -D grad C of Lind et al. (2012) with a global speed. The velocity correction
+/// is the Taylor-series correction of Lind et al. (2012), with the renormalised gradient of
+/// Randles & Libersky (1996). Citations in docs/NUMERICS.md "Particle shifting".
+///
+/// The particles must be in the grid's cell order (Simulation sorts its arrays by cell at
+/// every evaluation; the shift runs after that sort). Each particle sums its own neighbours
+/// over the full stencil in cell order and writes only its own entries, so the result is
+/// the same for any thread count. Nothing is carried from step to step.
+
+#include <cstddef>
+#include <vector>
+
+#include "config.hpp"
+#include "kernel.hpp"
+#include "neighbor_grid.hpp"
+#include "particles.hpp"
+
+namespace sph {
+
+class ParticleShifter {
+ public:
+  ParticleShifter(const ShiftingParams& params, double smoothing_length, double rest_density,
+                  int threads);
+
+  /// Shifts the first `fluid` particles of `particles` (positions inside the box, `grid`
+  /// built on them and the arrays sorted into its cell order, so that cell c holds the
+  /// indices [cell_start()[c], cell_start()[c+1])) for a step of `dt`: moves x, y by dr_i, and adds
+  /// (dr_i . grad) v_i, the gradient taken from (vx, vy), to (vx, vy) and, when given (non-null),
+  /// to the second velocity field (extra_vx, extra_vy) of an integrator stage (leapfrog's
+  /// v(n+1/2)). Densities are read as they are (the last evaluation's). Wall particles do
+  /// not move and do not enter the sums. Positions may leave the box by up to max_shift h:
+  /// the caller wraps them.
+  void apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid, double dt,
+             double* extra_vx = nullptr, double* extra_vy = nullptr);
+
+  /// The displacement of the last apply(), by particle index [length].
+  const std::vector<double>& shift_x() const { return shift_x_; }
+  const std::vector<double>& shift_y() const { return shift_y_; }
+
+ private:
+  ShiftingParams params_;
+  CubicSpline kernel_;
+  double rest_density_;
+  int threads_;
+  std::vector<double> shift_x_, shift_y_;
+  std::vector<double> dvx_, dvy_;  ///< the velocity corrections (dr . grad) v
+};
+
+}  // namespace sph

@@ -1,0 +1,276 @@
+// Particle shifting (src/sph/shifting.hpp): what the shift and its velocity correction must
+// do on known arrangements, and what they do to the Taylor-Green vortex.
+#include "sph/shifting.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include "core_fixtures.hpp"
+#include "sph/neighbor_grid.hpp"
+
+namespace sph {
+namespace {
+
+/// The particles of `s` sorted into the cell order of `grid` (the shifter's precondition),
+/// each with the rest density (the lattice mass makes the unjittered lattice sum to rho0).
+void prepare(testing::State& s, NeighborGrid& grid) {
+  Particles& p = s.particles;
+  grid.build(p.x.data(), p.y.data(), p.size());
+  p.permute(grid.sorted());
+  grid.build(p.x.data(), p.y.data(), p.size());
+  std::fill(p.density.begin(), p.density.end(), s.params.fluid.rest_density);
+}
+
+ShiftingParams sun_2017() {
+  ShiftingParams shift;
+  shift.coefficient = 4.0;
+  return shift;
+}
+
+/// One shift of the particles of `s` at time step `dt`; the grid is rebuilt on the result
+/// (positions wrapped into the box, arrays re-sorted).
+void shift_once(testing::State& s, const ShiftingParams& params, double dt) {
+  NeighborGrid grid(s.params.domain, 2.0 * s.params.smoothing_length);
+  prepare(s, grid);
+  ParticleShifter shifter(params, s.params.smoothing_length, s.params.fluid.rest_density, 1);
+  shifter.apply(s.particles, s.particles.size(), grid, dt);
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    s.particles.x[i] -=
+        s.params.domain.width * std::floor(s.particles.x[i] / s.params.domain.width);
+    s.particles.y[i] -=
+        s.params.domain.height * std::floor(s.particles.y[i] / s.params.domain.height);
+  }
+}
+
+/// Root-mean-square deviation of the nearest-neighbour distance from its mean, relative to
+/// the mean: 0 on a perfect lattice, larger the more irregular the arrangement.
+double nearest_neighbour_spread(const testing::State& s) {
+  const Particles& p = s.particles;
+  const double w = s.params.domain.width, hgt = s.params.domain.height;
+  std::vector<double> nearest(p.size(), 1e300);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (i == j) continue;
+      const double dx = min_image(p.x[i] - p.x[j], w, 0.5 * w);
+      const double dy = min_image(p.y[i] - p.y[j], hgt, 0.5 * hgt);
+      nearest[i] = std::min(nearest[i], std::hypot(dx, dy));
+    }
+  }
+  double mean = 0.0;
+  for (const double d : nearest)
+    mean += d;
+  mean /= static_cast<double>(nearest.size());
+  double var = 0.0;
+  for (const double d : nearest)
+    var += (d - mean) * (d - mean);
+  return std::sqrt(var / static_cast<double>(nearest.size())) / mean;
+}
+
+// By symmetry every neighbour's grad W has its mirror image on a perfect lattice, so the
+// concentration gradient, and with it the shift, vanishes to round-off: shifting must not
+// disturb an arrangement that is already regular (square and hexagonal).
+TEST(Shifting, ZeroOnAPerfectLattice) {
+  for (const Lattice lattice : {Lattice::square, Lattice::hex}) {
+    testing::State s =
+        testing::lattice_state(1.0, 1.0, 0.04, testing::taylor_green, 0.0, lattice, 1.5);
+    const double dt = 0.25 * s.params.smoothing_length / s.params.fluid.sound_speed;
+    NeighborGrid grid(s.params.domain, 2.0 * s.params.smoothing_length);
+    prepare(s, grid);
+    ParticleShifter shifter(sun_2017(), s.params.smoothing_length, s.params.fluid.rest_density, 1);
+    shifter.apply(s.particles, s.particles.size(), grid, dt);
+    double largest = 0.0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      largest = std::max(largest, std::hypot(shifter.shift_x()[i], shifter.shift_y()[i]));
+    // Tolerance: 1e-12 h, round-off of sums of ~30 terms of size ~1/h^3 times D ~ h U dt.
+    EXPECT_LT(largest, 1e-12 * s.params.smoothing_length) << static_cast<int>(lattice);
+  }
+}
+
+std::array<double, 2> uniform_flow(double, double) {
+  return {1.0, 0.0};
+}
+
+// The shift is a diffusion of the particle concentration (Lind et al. 2012): a jittered
+// lattice (jitter 0.1 dx) must relax toward a regular arrangement. 40 shifts at the
+// Courant step of c = 10, U = 1 (D = 4 h U dt, the Sun et al. 2017 magnitude) must at least
+// halve the spread of nearest-neighbour distances, on both lattices, and more shifts must
+// not undo it (the diffusion is stable at this D).
+TEST(Shifting, PerturbedLatticeGetsMoreRegular) {
+  for (const Lattice lattice : {Lattice::square, Lattice::hex}) {
+    testing::State s = testing::lattice_state(1.0, 1.0, 0.04, uniform_flow, 0.1, lattice, 1.5);
+    const double dt = 0.25 * s.params.smoothing_length / s.params.fluid.sound_speed;
+    const double before = nearest_neighbour_spread(s);
+    for (int k = 0; k < 40; ++k)
+      shift_once(s, sun_2017(), dt);
+    const double after = nearest_neighbour_spread(s);
+    for (int k = 0; k < 200; ++k)
+      shift_once(s, sun_2017(), dt);
+    const double long_after = nearest_neighbour_spread(s);
+    EXPECT_LT(after, 0.5 * before) << static_cast<int>(lattice);
+    EXPECT_LT(long_after, after) << static_cast<int>(lattice);
+    std::printf("lattice %d: spread %.4f -> %.4f -> %.4f\n", static_cast<int>(lattice), before,
+                after, long_after);
+  }
+}
+
+// Lind et al. (2012): after the shift, v_i + (dr_i . grad) v_i with the renormalised
+// gradient (Randles & Libersky 1996) is first-order consistent, so it reproduces a linear
+// velocity field v = v0 + G r at the new positions to round-off, on a disordered
+// arrangement. Checked on the particles whose whole support lies inside the box (the
+// linear field is not periodic: it jumps at the box's edge). Tolerance 1e-9 of the
+// largest correction |G dr|: the sums are of ~50 terms and B is well conditioned.
+TEST(Shifting, TaylorCorrectionReproducesALinearFieldExactly) {
+  const double gxx = 0.7, gxy = -1.3, gyx = 0.4, gyy = -0.2, u0 = 0.3, v0 = -0.5;
+  auto linear = [&](double x, double y) -> std::array<double, 2> {
+    return {u0 + gxx * x + gxy * y, v0 + gyx * x + gyy * y};
+  };
+  testing::State s = testing::lattice_state(1.0, 1.0, 0.04, linear, 0.2, Lattice::hex, 1.5);
+  const double h = s.params.smoothing_length;
+  const double dt = 0.25 * h / s.params.fluid.sound_speed;
+  NeighborGrid grid(s.params.domain, 2.0 * h);
+  prepare(s, grid);
+  const std::vector<double> x = s.particles.x, y = s.particles.y;
+  ShiftingParams params = sun_2017();
+  ParticleShifter shifter(params, h, s.params.fluid.rest_density, 1);
+  shifter.apply(s.particles, s.particles.size(), grid, dt);
+  const double margin = 2.0 * h + 0.1 * h;  // the support, and the largest shift
+  double worst = 0.0, largest = 0.0;
+  int checked = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (std::min({x[i], y[i], 1.0 - x[i], 1.0 - y[i]}) < margin) continue;
+    const double dx = shifter.shift_x()[i], dy = shifter.shift_y()[i];
+    const auto exact = linear(x[i] + dx, y[i] + dy);
+    worst = std::max(worst, std::hypot(s.particles.vx[i] - exact[0], s.particles.vy[i] - exact[1]));
+    largest = std::max(largest, std::hypot(gxx * dx + gxy * dy, gyx * dx + gyy * dy));
+    ++checked;
+  }
+  ASSERT_GT(checked, 200);
+  ASSERT_GT(largest, 1e-6 * h);  // the shifts are not trivially zero
+  EXPECT_LT(worst, 1e-9 * largest) << "largest correction " << largest;
+  // Without the correction the velocities are untouched.
+  testing::State t = testing::lattice_state(1.0, 1.0, 0.04, linear, 0.2, Lattice::hex, 1.5);
+  prepare(t, grid);
+  const std::vector<double> vx = t.particles.vx;
+  params.correct_velocity = false;
+  ParticleShifter plain(params, h, t.params.fluid.rest_density, 1);
+  plain.apply(t.particles, t.particles.size(), grid, dt);
+  EXPECT_EQ(t.particles.vx, vx);
+}
+
+/// A jittered Taylor-Green vortex (hex, h/dx = 2, jitter 0.1 dx, the background pressure
+/// subtracted) at n^2 nominal particles, with or without shifting (A = 2).
+testing::State taylor_green_state(double spacing, bool shifted) {
+  testing::State s =
+      testing::lattice_state(1.0, 1.0, spacing, testing::taylor_green, 0.1, Lattice::hex, 2.0);
+  s.params.fluid.background_pressure = 100.0;  // c^2 rho0 / gamma (docs/NUMERICS.md)
+  s.params.threads = 1;  // one thread unless a test asks for more (the machine may be shared)
+  if (shifted) s.params.shifting.coefficient = 2.0;
+  return s;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// The shift is a gather that writes only its own particle's entries, and the global speed
+// U is a max: every array is bitwise equal on 1 and 2 threads (leapfrog and
+// predictor-corrector, 20 steps of the shifted vortex, ~460 particles).
+TEST(Shifting, SameBitsOnOneAndTwoThreads) {
+  for (const Integrator integrator : {Integrator::leapfrog, Integrator::predictor_corrector}) {
+    std::vector<Particles> results;
+    for (const int threads : {1, 2}) {
+      testing::State s = taylor_green_state(1.0 / 20.0, true);
+      s.params.threads = threads;
+      s.params.time.integrator = integrator;
+      Simulation sim(s.params, s.particles);
+      for (int k = 0; k < 20; ++k)
+        ASSERT_EQ(sim.step(), StepStatus::ok);
+      results.push_back(sim.particles());
+    }
+    EXPECT_EQ(results[0].id, results[1].id);
+    EXPECT_TRUE(same_bits(results[0].x, results[1].x));
+    EXPECT_TRUE(same_bits(results[0].y, results[1].y));
+    EXPECT_TRUE(same_bits(results[0].vx, results[1].vx));
+    EXPECT_TRUE(same_bits(results[0].vy, results[1].vy));
+    EXPECT_TRUE(same_bits(results[0].density, results[1].density));
+  }
+}
+
+// Off means off: coefficient 0 (the default) leaves the run bit-identical to one without
+// the shifting group, whatever the other shifting parameters say.
+TEST(Shifting, CoefficientZeroIsThePlainRun) {
+  testing::State a = taylor_green_state(1.0 / 30.0, false);
+  testing::State b = taylor_green_state(1.0 / 30.0, false);
+  b.params.shifting.anti_clumping = 0.7;
+  b.params.shifting.max_shift = 0.3;
+  Simulation plain(a.params, a.particles), off(b.params, b.particles);
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_EQ(plain.step(), StepStatus::ok);
+    ASSERT_EQ(off.step(), StepStatus::ok);
+  }
+  EXPECT_TRUE(same_bits(plain.particles().x, off.particles().x));
+  EXPECT_TRUE(same_bits(plain.particles().vx, off.particles().vx));
+  EXPECT_FALSE(plain.active_terms().particle_shifting);
+}
+
+// The core refuses what the shift does not support: continuity density (it would need
+// its own correction) and walls (the concentration gradient at a wall pushes particles
+// into it).
+TEST(Shifting, RefusesContinuityDensityAndBadParameters) {
+  testing::State s = taylor_green_state(1.0 / 30.0, true);
+  s.params.fluid.density = DensityMethod::continuity;
+  EXPECT_THROW(Simulation(s.params, s.particles), std::invalid_argument);
+  testing::State t = taylor_green_state(1.0 / 30.0, true);
+  t.params.shifting.max_shift = 0.0;
+  EXPECT_THROW(Simulation(t.params, t.particles), std::invalid_argument);
+  t.params.shifting.max_shift = 0.1;
+  t.params.shifting.anti_clumping = -1.0;
+  EXPECT_THROW(Simulation(t.params, t.particles), std::invalid_argument);
+}
+
+/// (KE(t)/KE(0), L1 speed error against the exact steady field) of a vortex run to t.
+std::array<double, 2> taylor_green_metrics(testing::State s, double t_end) {
+  s.params.time.t_end = t_end;
+  Simulation sim(s.params, s.particles);
+  auto kinetic = [](const Particles& p) {
+    double ke = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      ke += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+    return ke;
+  };
+  const double ke0 = kinetic(sim.particles());
+  EXPECT_TRUE(testing::run_to_end(sim));
+  const Particles& p = sim.particles();
+  double error = 0.0, exact_sum = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto exact = testing::taylor_green(p.x[i], p.y[i]);
+    const double exact_speed = std::hypot(exact[0], exact[1]);
+    error += std::abs(std::hypot(p.vx[i], p.vy[i]) - exact_speed);
+    exact_sum += exact_speed;
+  }
+  return {kinetic(p) / ke0, error / exact_sum};
+}
+
+// The point of shifting (docs/NUMERICS.md "Particle shifting"): on the inviscid vortex at
+// 30^2 particles, t = 0.5, the shifted run's L1 speed error is under 0.05 and under a third
+// of the plain run's (measured 0.034 against 0.15), and its kinetic energy ratio within 2 %
+// of 1 (measured 0.991). About 2 s.
+TEST(Shifting, TaylorGreenIsMoreAccurateThanPlain) {
+  const auto plain = taylor_green_metrics(taylor_green_state(1.0 / 30.0, false), 0.5);
+  const auto shifted = taylor_green_metrics(taylor_green_state(1.0 / 30.0, true), 0.5);
+  std::printf("30^2, t = 0.5: plain KE %.4f L1 %.4f; shifted KE %.4f L1 %.4f\n", plain[0], plain[1],
+              shifted[0], shifted[1]);
+  EXPECT_LT(shifted[1], 0.05);
+  EXPECT_LT(shifted[1], plain[1] / 3.0);
+  EXPECT_NEAR(shifted[0], 1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace sph
