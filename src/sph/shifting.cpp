@@ -40,6 +40,17 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
   const double cap = params_.max_shift * h;
   const double r_coeff = params_.anti_clumping, exponent = params_.anti_clumping_exponent;
   const bool correct = params_.correct_velocity;
+  // ratio^n: by multiplication for a small whole n (Sun et al.'s 4), std::pow otherwise; the
+  // pair loop's most expensive term otherwise.
+  const int whole = static_cast<int>(exponent);
+  const bool by_multiplication = exponent == whole && whole >= 1 && whole <= 8;
+  auto power = [&](double ratio) {
+    if (!by_multiplication) return std::pow(ratio, exponent);
+    double result = ratio;
+    for (int k = 1; k < whole; ++k)
+      result *= ratio;
+    return result;
+  };
   const auto& start = grid.cell_start();
   const std::int64_t cells = grid.cell_count();
 
@@ -52,7 +63,7 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
     for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
       const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
       // W(dx_i), dx_i = sqrt(m_i / rho0): the particle's own spacing.
-      const double w_ref = kernel_.value(std::sqrt(mass[i] / rest_density_));
+      const double inv_w_ref = 1.0 / kernel_.value(std::sqrt(mass[i] / rest_density_));
       double gx = 0.0, gy = 0.0;                          // sum V_j [1 + R (W/W_ref)^n] grad W
       double bxx = 0.0, bxy = 0.0, byx = 0.0, byy = 0.0;  // sum V_j (r_j - r_i) (x) grad W
       double uxx = 0.0, uxy = 0.0, uyx = 0.0, uyy = 0.0;  // sum V_j (v_j - v_i) (x) grad W
@@ -67,8 +78,8 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
           const double volume = mass[j] / density[j];
           const double f = kernel_.gradient_factor(r);  // grad_i W_ij = f (r_i - r_j)
           const double gwx = f * dx, gwy = f * dy;
-          const double ratio = kernel_.value(r) / w_ref;
-          const double weight = volume * (1.0 + r_coeff * std::pow(ratio, exponent));
+          const double ratio = kernel_.value(r) * inv_w_ref;
+          const double weight = volume * (1.0 + r_coeff * power(ratio));
           gx += weight * gwx;
           gy += weight * gwy;
           if (!correct) continue;
