@@ -46,7 +46,7 @@ fs::path write_scene(const std::string& name, const std::string& text) {
 // The CSV's leading columns are fixed; the wall and gravity potentials follow them.
 TEST(Cli, EveryShippedSceneRunsAFewSteps) {
   for (const std::string name : {"taylor_green", "shear_layer", "standing_wave", "random_flow",
-                                 "dam_break", "hydrostatic"}) {
+                                 "dam_break", "hydrostatic", "taylor_green_shifted"}) {
     const fs::path out = fresh_dir(name);
     const Result r = run(scene(name) + " --out " + out.string() +
                          " --steps 3 --no-render --quiet --set output.csv_every=1");
@@ -58,10 +58,12 @@ TEST(Cli, EveryShippedSceneRunsAFewSteps) {
               "momentum_x,momentum_y,density_min,density_max,density_mean,max_speed,"
               "dt_force_violations,wall_energy,gravity_energy");
     const std::string summary = read(out / "run.json");
-    // Walls and gravity exchange momentum with the fluid: the summary says so.
-    const bool walled = name == "dam_break" || name == "hydrostatic";
+    // Walls and gravity exchange momentum with the fluid, and so does particle shifting's
+    // velocity correction: the summary says so.
+    const bool conserving =
+        name != "dam_break" && name != "hydrostatic" && name != "taylor_green_shifted";
     EXPECT_NE(
-        summary.find(walled ? "\"momentum_conserved\": false" : "\"momentum_conserved\": true"),
+        summary.find(conserving ? "\"momentum_conserved\": true" : "\"momentum_conserved\": false"),
         std::string::npos)
         << name;
     EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << name;

@@ -104,7 +104,7 @@ void expect_same_scene(const Scene& a, const Scene& b) {
 }
 
 const std::vector<std::string> shipped_scenes{"taylor_green", "shear_layer", "standing_wave",
-                                              "random_flow"};
+                                              "random_flow", "taylor_green_shifted"};
 
 // ---------------------------------------------------------------------------------------------
 // Shipped scenes
@@ -167,6 +167,18 @@ TEST(TaylorGreen, HasTheDocumentedSettings) {
 
 // The velocity of every particle is the Taylor-Green field at its site, which is the
 // centre of a cell of the 50 x 50 lattice (the square lattice, h/dx = 1.3, for round sites).
+// taylor_green_shifted.toml: the settings its comments (and docs/NUMERICS.md) justify.
+TEST(TaylorGreen, ShiftedHasTheDocumentedSettings) {
+  const Scene scene = sph::scene::load_scene(scene_path("taylor_green_shifted"));
+  EXPECT_EQ(scene.sim.shifting.coefficient, 2.0);
+  EXPECT_TRUE(scene.sim.shifting.correct_velocity);
+  EXPECT_EQ(scene.lattice.lattice, sph::Lattice::hex);
+  EXPECT_EQ(scene.lattice.h_over_dx, 2.0);
+  EXPECT_EQ(scene.lattice.jitter, 0.1);
+  EXPECT_EQ(scene.sim.fluid.background_pressure, 100.0);
+  EXPECT_EQ(scene.sim.fluid.density, sph::DensityMethod::summation);
+}
+
 TEST(TaylorGreen, MakeParticlesLaysTheVortexField) {
   Scene scene = sph::scene::load_scene(scene_path("taylor_green"),
                                        {"particles.lattice=square", "particles.h_over_dx=1.3"});
