@@ -11,6 +11,7 @@ from common import (INTEGRATORS, SCENES, VISCOSITY, match_states, nearest_neighb
                     tg_l1, write_csv)
 
 TG = SCENES / "taylor_green.toml"
+TG_SHIFTED = SCENES / "taylor_green_shifted.toml"
 WAVE = SCENES / "standing_wave.toml"
 RANDOM = SCENES / "random_flow.toml"
 
@@ -107,6 +108,52 @@ def tg_variants(runner, cfg, outdir):
     write_csv(outdir / "tg_variants.csv", rows,
               ["n", "h_over_dx", "lattice", "eos", "jitter", "t", "ke_ratio", "l1", "status",
                "wall_s"])
+
+
+# Particle shifting (docs/NUMERICS.md "Particle shifting"): taylor_green_shifted.toml and the
+# settings it was chosen from, each a --set away from it. (name, label, sets)
+SHIFT_VARIANTS = [
+    ("plain", "no shifting (same lattice)", ["shifting.coefficient=0"]),
+    ("shifted", "shifting A 2, Taylor-corrected (the scene)", []),
+    ("uncorrected", "shifting A 2, no velocity correction", ["shifting.correct_velocity=false"]),
+    ("a4", "shifting A 4 (Sun et al. 2017), Taylor-corrected", ["shifting.coefficient=4"]),
+    ("hdx1.5", "shifting A 2, Taylor-corrected, h/dx 1.5", ["particles.h_over_dx=1.5"]),
+    ("nojitter", "shifting A 2, Taylor-corrected, no jitter", ["particles.jitter=0"]),
+]
+
+
+def tg_shifting(runner, cfg, outdir):
+    """taylor_green_shifted.toml (hex, h/dx 2, jitter 0.1, A = 2) against the same lattice
+    unshifted and one change at a time, at each of cfg["shift_n"] to t = wp_t_end: KE ratio,
+    L1 and the total energy drift (relative to E(0); shifting is not conservative)."""
+    t_end = cfg["wp_t_end"]
+    specs = []
+    for n in cfg["shift_n"]:
+        for name, _, extra in SHIFT_VARIANTS:
+            sets = [spacing(n)] + extra
+            dt, _ = runner.probe_dt(TG_SHIFTED, sets)
+            k = max(1, round(cfg["tg_times"][0] / dt))
+            specs.append((f"n{n}_{name}", TG_SHIFTED, dict(sets=sets, t_end=t_end, dump_every=k)))
+    runs = runner.run_many("tg_shifting", specs)
+    rows = []
+    for n in cfg["shift_n"]:
+        for name, label, _ in SHIFT_VARIANTS:
+            r = runs[f"n{n}_{name}"]
+            sc = r.scene
+            e0 = r.diag["total_energy"][0]
+            m = tg_metrics(r, [t for t in cfg["tg_times"] if t <= t_end])
+            for t, (ke, l1, td) in m.items():
+                rows.append(dict(n=n, variant=name, label=label,
+                                 coefficient=sc["shifting"]["coefficient"],
+                                 correct_velocity=sc["shifting"]["correct_velocity"],
+                                 lattice=sc["particles"]["lattice"],
+                                 h_over_dx=sc["particles"]["h_over_dx"], jitter=sc["particles"]["jitter"],
+                                 t=t, ke_ratio=ke, l1=l1,
+                                 energy_drift=(r.value_at("total_energy", t) - e0) / abs(e0),
+                                 status=r.status, wall_s=r.wall))
+    write_csv(outdir / "tg_shifting.csv", rows,
+              ["n", "variant", "label", "coefficient", "correct_velocity", "lattice", "h_over_dx",
+               "jitter", "t", "ke_ratio", "l1", "energy_drift", "status", "wall_s"])
 
 
 # ---------------------------------------------------------------- 2. standing wave

@@ -84,6 +84,7 @@ def main():
     res = rows("tg_resolution.csv")
     wp = rows("work_precision.csv")
     var = rows("tg_variants.csv")
+    shf = rows("tg_shifting.csv")
     py = rows("pysph.csv")
     w("## Headline: inviscid Taylor-Green vortex, smallest resolution, first output time\n")
     if res:
@@ -94,6 +95,10 @@ def main():
                       ev=r["force_evaluations"]) for r in wp if int(r["n"]) == n0 and r["status"] == "completed"]
         cands += [dict(label=f"leapfrog cfl 0.25, {r.get('lattice', 'square')} h/dx {r['h_over_dx']}, {r['eos']}, jitter {r['jitter']}", ke=r["ke_ratio"], l1=r["l1"],
                        wall=r["wall_s"], ev="") for r in var if num(r["t"]) == t0 and r["status"] == "completed"]
+        cands += [dict(label=f"leapfrog cfl 0.25, {r['label']}, {r['lattice']} h/dx {r['h_over_dx']}, jitter {r['jitter']} "
+                             f"(taylor_green_shifted.toml{'' if r['variant'] == 'shifted' else ' with one change'})",
+                       ke=r["ke_ratio"], l1=r["l1"], wall=r["wall_s"], ev="")
+                  for r in shf if int(r["n"]) == n0 and num(r["t"]) == t0 and r["status"] == "completed"]
         cands = [c for c in cands if not math.isnan(num(c["l1"]))]
         best = min(cands, key=lambda c: num(c["l1"])) if cands else None
         body = [[f"default scene ({d['integrator']}, cfl {d['cfl']}, h/dx {d['h_over_dx']}, {d['eos']})", f(d["ke_ratio"], 4), f(d["l1"]), ""]]
@@ -109,6 +114,14 @@ def main():
         ok = [c for c in cands if abs(num(c["ke"]) - 1) <= 0.01 and num(c["l1"]) < 0.03]
         w(("Goal met by: " + "; ".join(c["label"] for c in ok) + ".\n") if ok else
           "Goal **not met** by any sph2d run here.\n")
+        # The goal is stated at 50^2: where the headline's resolution is another (--quick), say
+        # what the particle-shifting runs at 50^2 reach.
+        at50 = [r for r in shf if int(r["n"]) == 50 and num(r["t"]) == t0 and r["status"] == "completed"]
+        if n0 != 50 and at50:
+            met = [r for r in at50 if abs(num(r["ke_ratio"]) - 1) <= 0.01 and num(r["l1"]) < 0.03]
+            w(f"At 50^2, the goal's resolution (section \"Particle shifting\"): "
+              + ("goal met by " + "; ".join(f"{r['label']} (KE {f(r['ke_ratio'], 4)}, L1 {f(r['l1'])})" for r in met)
+                 if met else "goal not met by the particle-shifting runs") + ".\n")
 
     # ------------------------------------------------------------------ 1. TG
     w("## 1. Inviscid Taylor-Green vortex\n")
@@ -130,6 +143,17 @@ def main():
         w(table(["h/dx", "lattice", "EOS", "jitter", "t", "KE(t)/KE(0)", "L1", "status"],
                 [[r["h_over_dx"], r.get("lattice", "square"), r["eos"], r["jitter"], f(r["t"]), f(r["ke_ratio"], 4), f(r["l1"]), r["status"]] for r in var]))
     commands("taylor_green", "tg_variants")
+    if shf:
+        w("### Particle shifting\n")
+        w("`taylor_green_shifted.toml` (hex, h/dx 2, lattice jittered by 0.1 dx, `[shifting]` A = 2 with the Taylor "
+          "velocity correction; docs/NUMERICS.md \"Particle shifting\") next to the same lattice without shifting, and "
+          "one change at a time. Energy drift = (E(t) - E(0)) / |E(0)| of the CSV's total energy: shifting is not "
+          "conservative (most of the loss to t = 0.5 is the internal energy of the jittered lattice's initial density "
+          "noise, which the shift smooths away).\n")
+        w(table(["particles", "variant", "t", "KE(t)/KE(0)", "L1", "energy drift", "status", "wall s (whole run)"],
+                [[f"{r['n']}^2", r["label"], f(r["t"]), f(r["ke_ratio"], 4), f(r["l1"]), pct(r["energy_drift"]),
+                  r["status"], f(r["wall_s"])] for r in shf]))
+        commands("tg_shifting")
 
     # ------------------------------------------------------------------ 2. wave
     wv = rows("wave_period.csv")
