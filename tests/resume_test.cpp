@@ -123,6 +123,29 @@ TEST(Resume, BitIdenticalWithWallsAndGravity) {
   EXPECT_TRUE(left.count("particles/particles_000060.csv"));
 }
 
+// Particle shifting carries nothing from step to step (the shift and its correction are
+// recomputed from the restored arrays), so a resumed shifted run is bit-identical too.
+TEST(Resume, BitIdenticalWithParticleShifting) {
+  const std::string scene = sph::testing::scene_path("taylor_green_shifted");
+  if (!fs::exists(scene)) GTEST_SKIP() << scene << " not shipped";
+  const std::string args = scene +
+                           " --steps 40 --dump-every 10 --no-render --no-plot --quiet"
+                           " --set particles.spacing=0.04";
+  const fs::path straight = sph::testing::fresh_dir("resume", "shifted");
+  const fs::path resumed = sph::testing::fresh_dir("resume", "shifted_r");
+  ASSERT_EQ(run_cli(args + " --out " + straight.string()).exit_code, 0);
+  const auto b = run_cli(args + " --out " + resumed.string() + " --checkpoint-every 0.03");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  ASSERT_TRUE(fs::exists(resumed / "checkpoint.bin"));
+  const auto c = run_cli("--resume " + resumed.string() + " --no-plot");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_GT(resumed_step(c.output), 0) << c.output;
+  EXPECT_LT(resumed_step(c.output), 40) << c.output;
+  const auto left = outputs(straight);
+  EXPECT_TRUE(left == outputs(resumed));
+  EXPECT_TRUE(left.count("particles/particles_000040.csv"));
+}
+
 struct Damage {
   const char* name;
   void (*apply)(std::string& bytes);
