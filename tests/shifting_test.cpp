@@ -203,6 +203,30 @@ TEST(Shifting, SameBitsOnOneAndTwoThreads) {
   }
 }
 
+// Leapfrog keeps v(n+1/2) apart from the evaluation's velocity when a force reads the
+// velocity (artificial viscosity); the shift must correct both. With alpha = 1e-12 the
+// forces are those of the inviscid run to ~1e-12, so after 20 steps the two runs (one on
+// each code path) must agree to 1e-9 in every velocity (measured 4e-13). Correcting a stale
+// copy of v(n+1/2), or taking the gradient from the prediction v(n+1) instead, made them
+// differ by 2e-2 and 3e-4.
+TEST(Shifting, LeapfrogCorrectsTheHalfStepVelocityToo) {
+  testing::State a = taylor_green_state(1.0 / 20.0, true);
+  testing::State b = taylor_green_state(1.0 / 20.0, true);
+  b.params.fluid.viscosity.alpha = 1e-12;
+  Simulation inviscid(a.params, a.particles), viscous(b.params, b.particles);
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_EQ(inviscid.step(), StepStatus::ok);
+    ASSERT_EQ(viscous.step(), StepStatus::ok);
+  }
+  const Particles& p = inviscid.particles();
+  const Particles& q = viscous.particles();
+  ASSERT_EQ(p.id, q.id);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    worst = std::max(worst, std::hypot(p.vx[i] - q.vx[i], p.vy[i] - q.vy[i]));
+  EXPECT_LT(worst, 1e-9);
+}
+
 // Off means off: coefficient 0 (the default) leaves the run bit-identical to one without
 // the shifting group, whatever the other shifting parameters say.
 TEST(Shifting, CoefficientZeroIsThePlainRun) {

@@ -310,13 +310,15 @@ struct Simulation::Impl {
 
   /// Particle shifting (ShiftingParams) at a step's new positions, before the evaluation
   /// there: the grid is built and the arrays sorted first, as the shifter reads them in
-  /// cell order; (extra_vx, extra_vy) is a second velocity of the stage to correct as well
-  /// (sorted along, being one of the integrator's copies).
-  void shift(double dt, double* extra_vx = nullptr, double* extra_vy = nullptr) {
+  /// cell order. With `half_step_too`, leapfrog's v(n+1/2) in (vx0, vy0) is corrected as
+  /// well (sorted along, being one of the integrator's copies). Its pointers are taken
+  /// only after the sort, which swaps every array's buffer with the scratch.
+  void shift(double dt, bool half_step_too = false) {
     if (!params.shifting.active()) return;
     wrap_positions();
     build_grid_and_sort();
-    shifter.apply(particles, fluid, grid, dt, extra_vx, extra_vy);
+    shifter.apply(particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
+                  half_step_too ? vy0.data() : nullptr);
   }
 
   double courant_dt() const {
@@ -480,19 +482,28 @@ struct Simulation::Impl {
     vx0.resize(n);  // v(n+1/2)
     vy0.resize(n);
     if (continuity()) density0.resize(n);  // rho(n+1/2)
+    // With shifting, the shift reads v(n+1/2) (as on the path above) and corrects it in
+    // both copies; the prediction is made from the corrected copy afterwards.
+    const bool shifting = params.shifting.active();
     for (std::size_t i = 0; i < n; ++i) {
       vx0[i] = p.vx[i] + p.ax[i] * half;  // kick
       vy0[i] = p.vy[i] + p.ay[i] * half;
       p.x[i] += vx0[i] * dt;  // drift
       p.y[i] += vy0[i] * dt;
-      p.vx[i] = vx0[i] + p.ax[i] * half;  // prediction for the evaluation only
-      p.vy[i] = vy0[i] + p.ay[i] * half;
+      p.vx[i] = shifting ? vx0[i] : vx0[i] + p.ax[i] * half;  // prediction for the evaluation only
+      p.vy[i] = shifting ? vy0[i] : vy0[i] + p.ay[i] * half;
       if (continuity()) {
         density0[i] = p.density[i] + p.density_rate[i] * half;
         p.density[i] = density0[i] + p.density_rate[i] * half;
       }
     }
-    shift(dt, vx0.data(), vy0.data());
+    if (shifting) {
+      shift(dt, /*half_step_too=*/true);
+      for (std::size_t i = 0; i < n; ++i) {
+        p.vx[i] = vx0[i] + p.ax[i] * half;  // the prediction, from the corrected v(n+1/2)
+        p.vy[i] = vy0[i] + p.ay[i] * half;
+      }
+    }
     evaluate();
     for (std::size_t i = 0; i < n; ++i) {
       p.vx[i] = vx0[i] + p.ax[i] * half;  // kick
