@@ -376,7 +376,7 @@ TEST(Overrides, ShiftingValuesAreChecked) {
   EXPECT_EQ(load_error(tg, {"shifting.anti_clumping=-0.5"}),
             "--set shifting.anti_clumping=-0.5: must be >= 0, got -0.5");
   EXPECT_EQ(load_error(tg, {"shifting.anti_clumping_exponent=0"}),
-            "--set shifting.anti_clumping_exponent=0: must be > 0, got 0");
+            "--set shifting.anti_clumping_exponent=0: must lie in (0, 12], got 0");
   EXPECT_EQ(load_error(tg, {"shifting.max_shift=0.6"}),
             "--set shifting.max_shift=0.6: must lie in (0, 0.5], got 0.6");
   EXPECT_EQ(

@@ -257,6 +257,9 @@ TEST(Shifting, RefusesContinuityDensityAndBadParameters) {
   t.params.shifting.max_shift = 0.1;
   t.params.shifting.anti_clumping = -1.0;
   EXPECT_THROW(Simulation(t.params, t.particles), std::invalid_argument);
+  t.params.shifting.anti_clumping = 0.2;
+  t.params.shifting.anti_clumping_exponent = 13.0;
+  EXPECT_THROW(Simulation(t.params, t.particles), std::invalid_argument);
 }
 
 /// (KE(t)/KE(0), L1 speed error against the exact steady field) of a vortex run to t.

@@ -861,8 +861,11 @@ void read_shifting(const SceneReader& reader, Scene& scene) {
                  shift.anti_clumping);
   shift.anti_clumping_exponent =
       reader.number("shifting.anti_clumping_exponent", shift.anti_clumping_exponent);
-  reader.require(shift.anti_clumping_exponent > 0.0, "shifting.anti_clumping_exponent",
-                 "must be > 0", shift.anti_clumping_exponent);
+  // Bounded: (W / W(dx))^n reaches ~1.7^n for two particles on top of each other, which
+  // overflows for a huge n; Sun et al. (2017) and Monaghan (2000) take 4.
+  reader.require(shift.anti_clumping_exponent > 0.0 && shift.anti_clumping_exponent <= 12.0,
+                 "shifting.anti_clumping_exponent", "must lie in (0, 12]",
+                 shift.anti_clumping_exponent);
   shift.max_shift = reader.number("shifting.max_shift", shift.max_shift);
   reader.require(shift.max_shift > 0.0 && shift.max_shift <= 0.5, "shifting.max_shift",
                  "must lie in (0, 0.5]", shift.max_shift);

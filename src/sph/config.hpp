@@ -148,7 +148,7 @@ struct DivergenceParams {
 struct ShiftingParams {
   double coefficient = 0.0;           ///< A [-]; 0 = off (Sun et al. 2017: 4)
   double anti_clumping = 0.2;         ///< R [-] (Sun et al. 2017: 0.2)
-  double anti_clumping_exponent = 4;  ///< n [-] (Sun et al. 2017: 4)
+  double anti_clumping_exponent = 4;  ///< n [-], in (0, 12] (Sun et al. 2017: 4)
   double max_shift = 0.1;             ///< cap on |dr_i|, in units of h [-]
   bool correct_velocity = true;       ///< add (dr_i . grad) v_i to v_i
   bool active() const { return coefficient > 0.0; }

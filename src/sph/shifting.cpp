@@ -42,8 +42,10 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
   const bool correct = params_.correct_velocity;
   // ratio^n: by multiplication for a small whole n (Sun et al.'s 4), std::pow otherwise; the
   // pair loop's most expensive term otherwise.
-  const int whole = static_cast<int>(exponent);
-  const bool by_multiplication = exponent == whole && whole >= 1 && whole <= 8;
+  // (The range test comes first: a huge exponent must not be converted to int.)
+  const bool by_multiplication =
+      exponent >= 1.0 && exponent <= 8.0 && exponent == std::floor(exponent);
+  const int whole = by_multiplication ? static_cast<int>(exponent) : 0;
   auto power = [&](double ratio) {
     if (!by_multiplication) return std::pow(ratio, exponent);
     double result = ratio;

@@ -14,8 +14,8 @@
 ///   L_i = [sum_j V_j (r_j - r_i) (x) grad_i W_ij]^-1                   (Taylor correction)
 ///
 /// with V_j = m_j / rho_j and dx_i = sqrt(m_i / rho0). The shift is Sun et al. (2017) eq. 7,
-/// dr = -CFL Ma (2h)^2 sum_j [...], whose CFL Ma = U dt / h makes A = 4 (R = 0.2, n = 4
-/// below their eq. 9; the anti-clumping term after Monaghan (2000)); it is the Fickian
+/// dr = -CFL Ma (2h)^2 sum_j [...], whose CFL Ma = U dt / h makes A = 4 (and their R = 0.2,
+/// n = 4; the anti-clumping term after Monaghan (2000)); it is the Fickian
 /// shift dr = -D grad C of Lind et al. (2012) with a global speed. The velocity correction
 /// is the Taylor-series correction of Lind et al. (2012), with the renormalised gradient of
 /// Randles & Libersky (1996). Citations in docs/NUMERICS.md "Particle shifting".

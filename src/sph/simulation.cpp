@@ -67,10 +67,11 @@ void check_params(const SimulationParams& p, const Particles& particles) {
   const ShiftingParams& shift = p.shifting;
   if (!(shift.coefficient >= 0.0 && std::isfinite(shift.coefficient)) ||
       !(shift.anti_clumping >= 0.0 && std::isfinite(shift.anti_clumping)) ||
-      !(shift.anti_clumping_exponent > 0.0 && std::isfinite(shift.anti_clumping_exponent)) ||
+      !(shift.anti_clumping_exponent > 0.0 && shift.anti_clumping_exponent <= 12.0) ||
       !(shift.max_shift > 0.0 && shift.max_shift <= 0.5)) {
     fail(
-        "shifting needs coefficient >= 0, anti_clumping >= 0, exponent > 0, max_shift in (0, 0.5]");
+        "shifting needs coefficient >= 0, anti_clumping >= 0, exponent in (0, 12], max_shift in "
+        "(0, 0.5]");
   }
   if (shift.active()) {
     // The shift moves particles down the concentration gradient: with continuity density the
