@@ -8,6 +8,7 @@
 
 #include "forces.hpp"
 #include "neighbor_grid.hpp"
+#include "shifting.hpp"
 #include "walls.hpp"
 
 #include "parallel.hpp"
@@ -74,6 +75,22 @@ void check_params(const SimulationParams& p, const Particles& particles) {
       !(p.fluid.viscosity.eta2 > 0.0)) {
     fail("viscosity needs alpha >= 0, beta >= 0, eta2 > 0");
   }
+  const ShiftingParams& shift = p.shifting;
+  if (!(shift.coefficient >= 0.0 && std::isfinite(shift.coefficient)) ||
+      !(shift.anti_clumping >= 0.0 && std::isfinite(shift.anti_clumping)) ||
+      !(shift.anti_clumping_exponent > 0.0 && shift.anti_clumping_exponent <= 12.0) ||
+      !(shift.max_shift > 0.0 && shift.max_shift <= 0.5)) {
+    fail(
+        "shifting needs coefficient >= 0, anti_clumping >= 0, exponent in (0, 12], max_shift in "
+        "(0, 0.5]");
+  }
+  if (shift.active()) {
+    // The shift moves particles down the concentration gradient: with continuity density the
+    // density would need its own correction, and at a wall or free surface (where the
+    // concentration drops) it would push particles out; neither is implemented.
+    if (p.fluid.density != DensityMethod::summation) fail("shifting needs summation density");
+    if (walls) fail("shifting is for wall-free (periodic) fluid only");
+  }
   if (particles.size() == 0) fail("no particles");
   if (particles.size() >= std::numeric_limits<std::uint32_t>::max()) fail("too many particles");
 }
@@ -122,6 +139,7 @@ struct Simulation::Impl {
   ForceModel model;
   ForceEvaluator evaluator;
   NeighborGrid grid;
+  ParticleShifter shifter;
 
   // State at the start of a multi-stage step.
   std::vector<double> x0, y0, vx0, vy0, density0, ax0, ay0, density_rate0;
@@ -154,7 +172,8 @@ struct Simulation::Impl {
               p.fluid.gravity_x,
               p.fluid.gravity_y},
         evaluator(model),
-        grid(p.domain, CubicSpline(p.smoothing_length).support_radius()) {
+        grid(p.domain, CubicSpline(p.smoothing_length).support_radius()),
+        shifter(p.shifting, p.smoothing_length, p.fluid.rest_density, p.threads) {
     setup_walls();
   }
 
@@ -280,12 +299,18 @@ struct Simulation::Impl {
   /// need; the walls stay where they are, after the fluid. Sorting at every evaluation
   /// keeps neighbours close in memory and costs less than a copy: the order changes
   /// little from one evaluation to the next.
-  void build_grid_and_sort() {
+  /// `everything`: every array (the shift reads the last evaluation's densities and
+  /// accelerations); else only what the evaluation that follows does not recompute
+  /// (Particles::permute_state_prefix).
+  void build_grid_and_sort(bool everything = false) {
     const int threads = params.threads;
     grid.build(particles.x.data(), particles.y.data(), fluid, threads);
     const auto& order = grid.sorted();
-    // What the evaluation recomputes needs no reordering (Particles::permute_state_prefix).
-    particles.permute_state_prefix(order, scratch, threads, continuity());
+    if (everything) {
+      particles.permute_prefix(order, scratch, threads);
+    } else {
+      particles.permute_state_prefix(order, scratch, threads, continuity());
+    }
     for (auto* v : {&x0, &y0, &vx0, &vy0, &density0, &ax0, &ay0, &density_rate0}) {
       permute_prefix(*v, order, scratch.real, threads);
     }
@@ -299,6 +324,19 @@ struct Simulation::Impl {
     // updates the pressure.
     heating_rate = evaluator.evaluate(particles, grid);
     ++evaluations;
+  }
+
+  /// Particle shifting (ShiftingParams) at a step's new positions, before the evaluation
+  /// there: the grid is built and the arrays sorted first, as the shifter reads them in
+  /// cell order. With `half_step_too`, leapfrog's v(n+1/2) in (vx0, vy0) is corrected as
+  /// well (sorted along, being one of the integrator's copies). Its pointers are taken
+  /// only after the sort, which swaps every array's buffer with the scratch.
+  void shift(double dt, bool half_step_too = false) {
+    if (!params.shifting.active()) return;
+    wrap_positions();
+    build_grid_and_sort(/*everything=*/true);
+    shifter.apply(particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
+                  half_step_too ? vy0.data() : nullptr);
   }
 
   double courant_dt() const {
@@ -381,6 +419,7 @@ struct Simulation::Impl {
       if (rate) p.density[i] += p.density_rate[i] * dt;
     });
     dissipated += heat_start * dt;
+    shift(dt);
     evaluate();
   }
 
@@ -399,6 +438,7 @@ struct Simulation::Impl {
       if (rate) p.density[i] += p.density_rate[i] * dt;
     });
     dissipated += heat_start * dt;
+    shift(dt);
     evaluate();
   }
 
@@ -430,6 +470,7 @@ struct Simulation::Impl {
       if (rate) p.density[i] = density0[i] + p.density_rate[i] * dt;
     });
     dissipated += heat_mid * dt;
+    shift(dt);
     evaluate();  // a(n+1), the next step's start
   }
 
@@ -450,6 +491,7 @@ struct Simulation::Impl {
         p.x[i] += p.vx[i] * dt;  // drift
         p.y[i] += p.vy[i] * dt;
       });
+      shift(dt);
       evaluate();
       for_each_index(n, params.threads, [&](std::size_t i) {
         p.vx[i] += p.ax[i] * half;  // kick
@@ -462,18 +504,28 @@ struct Simulation::Impl {
     vy0.resize(n);
     const bool rate = continuity();
     if (rate) density0.resize(n);  // rho(n+1/2)
+    // With shifting, the shift reads v(n+1/2) (as on the path above) and corrects it in
+    // both copies; the prediction is made from the corrected copy afterwards.
+    const bool shifting = params.shifting.active();
     for_each_index(n, params.threads, [&](std::size_t i) {
       vx0[i] = p.vx[i] + p.ax[i] * half;  // kick
       vy0[i] = p.vy[i] + p.ay[i] * half;
       p.x[i] += vx0[i] * dt;  // drift
       p.y[i] += vy0[i] * dt;
-      p.vx[i] = vx0[i] + p.ax[i] * half;  // prediction for the evaluation only
-      p.vy[i] = vy0[i] + p.ay[i] * half;
+      p.vx[i] = shifting ? vx0[i] : vx0[i] + p.ax[i] * half;  // prediction for the evaluation only
+      p.vy[i] = shifting ? vy0[i] : vy0[i] + p.ay[i] * half;
       if (rate) {
         density0[i] = p.density[i] + p.density_rate[i] * half;
         p.density[i] = density0[i] + p.density_rate[i] * half;
       }
     });
+    if (shifting) {
+      shift(dt, /*half_step_too=*/true);
+      for_each_index(n, params.threads, [&](std::size_t i) {
+        p.vx[i] = vx0[i] + p.ax[i] * half;  // the prediction, from the corrected v(n+1/2)
+        p.vy[i] = vy0[i] + p.ay[i] * half;
+      });
+    }
     evaluate();
     for_each_index(n, params.threads, [&](std::size_t i) {
       p.vx[i] = vx0[i] + p.ax[i] * half;  // kick
@@ -617,6 +669,7 @@ ActiveTerms Simulation::active_terms() const {
   terms.adaptive_time_step = impl_->params.time.adaptive;
   terms.walls = impl_->fluid < impl_->particles.size();
   terms.gravity = impl_->params.fluid.has_gravity();
+  terms.particle_shifting = impl_->params.shifting.active();
   return terms;
 }
 
