@@ -3,9 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "core_fixtures.hpp"
+#include "sph/neighbor_grid.hpp"
 
 namespace sph {
 namespace {
@@ -65,6 +69,100 @@ TEST(Forces, CompressedPairInALatticeIsPushedApart) {
     EXPECT_GT(p.ax[ib] - p.ax[ia], 0.0) << to_string(eos);  // the pair separates
     EXPECT_GT(p.density[ia], s.params.fluid.rest_density);  // the pair is compressed
     EXPECT_NEAR(p.ay[ia], 0.0, 1e-9 * std::abs(p.ax[ia]));  // along the joining line
+  }
+}
+
+// The sweeps (pair-once, SIMD blocks, skipped blocks, equal-mass shortcut) compute exactly
+// the sums of (S-11) and of the momentum equation with Pi_ij (S-20) and of (S-3): compared
+// with a direct O(N^2) sum over minimum images with kernel.hpp's piecewise kernel, to 1e-12
+// of each sum's scale, for equal masses and for masses that differ by up to 30%.
+TEST(Forces, SweepsEqualADirectSumWithEqualAndUnequalMasses) {
+  for (const bool equal : {true, false}) {
+    for (const DensityMethod method : {DensityMethod::summation, DensityMethod::continuity}) {
+      testing::State s =
+          testing::lattice_state(1.0, 0.8, 0.05, testing::several_modes, 0.2, Lattice::hex, 1.4);
+      Particles& p = s.particles;
+      const std::size_t n = p.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!equal) p.mass[i] *= 1.0 + 0.3 * std::sin(7.0 * static_cast<double>(i));
+        p.density[i] = 1.0 + 0.01 * std::cos(3.0 * static_cast<double>(i));  // continuity
+      }
+      const double h = s.params.smoothing_length;
+      ViscosityParams viscosity;
+      viscosity.alpha = 0.5;
+      viscosity.beta = 1.0;
+      FluidParams fluid = s.params.fluid;
+      fluid.density = method;
+      const ForceModel model{s.params.domain,
+                             CubicSpline(h),
+                             EquationOfStateModel(fluid),
+                             viscosity,
+                             fluid.sound_speed,
+                             method,
+                             2};
+      NeighborGrid grid(s.params.domain, 2.0 * h);
+      grid.build(p.x.data(), p.y.data(), n);
+      p.permute(grid.sorted());
+      grid.build(p.x.data(), p.y.data(), n);
+      const Particles before = p;  // cell order, the sweeps' input
+      ForceEvaluator evaluator(model);
+      const double heating = evaluator.evaluate(p, grid);
+
+      const CubicSpline kernel(h);
+      const EquationOfStateModel eos(fluid);
+      const Domain& d = s.params.domain;
+      std::vector<double> rho(n), ax(n, 0.0), ay(n, 0.0), rate(n, 0.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        rho[i] = before.density[i];
+        if (method == DensityMethod::continuity) continue;
+        rho[i] = 0.0;
+        for (std::size_t j = 0; j < n; ++j) {
+          const double dx = std::remainder(before.x[i] - before.x[j], d.width);
+          const double dy = std::remainder(before.y[i] - before.y[j], d.height);
+          rho[i] += before.mass[j] * kernel.value(std::hypot(dx, dy));  // (S-11)
+        }
+      }
+      double heat = 0.0, a_scale = 0.0, rate_scale = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double pi = (eos.pressure(rho[i]) - eos.background_pressure()) / (rho[i] * rho[i]);
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j == i) continue;
+          const double dx = std::remainder(before.x[i] - before.x[j], d.width);
+          const double dy = std::remainder(before.y[i] - before.y[j], d.height);
+          const double r = std::hypot(dx, dy);
+          if (r >= 2.0 * h) continue;
+          const double f = kernel.gradient_factor(r);
+          const double pj = (eos.pressure(rho[j]) - eos.background_pressure()) / (rho[j] * rho[j]);
+          const double dvx = before.vx[i] - before.vx[j], dvy = before.vy[i] - before.vy[j];
+          const double v_dot_r = dvx * dx + dvy * dy;
+          double viscous = 0.0;  // (S-20, S-21)
+          if (v_dot_r < 0.0) {
+            const double mu = h * v_dot_r / (r * r + viscosity.eta2 * h * h);
+            viscous = (-viscosity.alpha * fluid.sound_speed * mu + viscosity.beta * mu * mu) /
+                      (0.5 * (rho[i] + rho[j]));
+          }
+          const double term = before.mass[j] * (pi + pj + viscous) * f;
+          ax[i] -= term * dx;
+          ay[i] -= term * dy;
+          a_scale = std::max(a_scale, std::abs(term) * r);
+          rate[i] += before.mass[j] * f * v_dot_r;  // (S-3)
+          rate_scale = std::max(rate_scale, std::abs(before.mass[j] * f * v_dot_r));
+          heat += 0.5 * before.mass[i] * before.mass[j] * viscous * f * v_dot_r;
+        }
+      }
+      const std::string what = std::string(equal ? "equal" : "unequal") + " masses, " +
+                               (method == DensityMethod::summation ? "summation" : "continuity");
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_NEAR(p.density[i], rho[i], 1e-12 * rho[i]) << what << ", particle " << i;
+        EXPECT_NEAR(p.ax[i], ax[i], 1e-12 * a_scale) << what << ", particle " << i;
+        EXPECT_NEAR(p.ay[i], ay[i], 1e-12 * a_scale) << what << ", particle " << i;
+        if (method == DensityMethod::continuity) {
+          EXPECT_NEAR(p.density_rate[i], rate[i], 1e-12 * rate_scale) << what << ", " << i;
+        }
+      }
+      EXPECT_NEAR(heating, heat, 1e-12 * std::abs(heat) + 1e-300) << what;
+      EXPECT_GT(heat, 0.0) << what;  // the flow compresses somewhere: Pi_ij heats
+    }
   }
 }
 

@@ -154,6 +154,27 @@ template <class Body>
     body(j, 0.0);
 }
 
+/// The common mass of particles [0, n) when they all have the same (the lattice scenes'
+/// case), else 0. The sweeps then sum the pair terms without the masses and multiply once
+/// per particle: m sum_j W_ij instead of sum_j m W_ij (the same sum up to rounding).
+double uniform_mass(const double* mass, std::int64_t n) {
+  if (n == 0) return 0.0;
+  for (std::int64_t k = 1; k < n; ++k) {
+    if (mass[k] != mass[0]) return 0.0;
+  }
+  return mass[0];
+}
+
+/// The mass of j in a pair term: 1 when all are equal (kUniform; multiplied in afterwards).
+template <bool kUniform, class T>
+[[gnu::always_inline]] inline T mass_of(const double* mass) {
+  if constexpr (kUniform) {
+    return T(1.0);
+  } else {
+    return load<T>(mass);
+  }
+}
+
 /// Per-particle sums of a pair loop, one set per type (the SIMD and the scalar part).
 template <class T>
 struct PairSums {
@@ -179,12 +200,12 @@ template <class T>
 ///   a_i -= m_j T g,  a_j += m_i T g       (Monaghan 1992 eq. 3.3; grad_j W_ji = -g),
 /// which conserves momentum pair by pair, and for continuity density (S-3)
 ///   d rho_i/dt += m_j v_ij . g,  d rho_j/dt += m_i v_ij . g   (v_ji . grad_j W_ji = v_ij . g).
-template <bool kViscosity, bool kContinuity>
+template <bool kViscosity, bool kContinuity, bool kUniform>
 void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const double* x,
                       const double* y, const double* vx, const double* vy, const double* mass,
                       const double* density, const double* p_over_rho2, double* __restrict ax,
                       double* __restrict ay, double* __restrict density_rate,
-                      double* __restrict heating) {
+                      double* __restrict heating, double common_mass) {
   const double h = model.kernel.smoothing_length();
   const double inv_h = 1.0 / h;
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
@@ -207,7 +228,7 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
       grid, model.threads,
       [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
         for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
-          const double xi = x[i], yi = y[i], mi = mass[i];
+          const double xi = x[i], yi = y[i], mi = kUniform ? 1.0 : mass[i];
           const double pi_over_rho2 = p_over_rho2[i];
           [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
           [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
@@ -231,7 +252,7 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
                   const T r = sqrt_of(r2);
                   // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
                   const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
-                  const T mj = load<T>(mass + j);
+                  const T mj = mass_of<kUniform, T>(mass + j);
                   T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
                   if constexpr (kViscosity || kContinuity) {
                     const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
@@ -267,6 +288,17 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
           if constexpr (kViscosity) heating[i] = mi * sum_heat;
         }
       });
+  if constexpr (kUniform) {
+    // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
+    const double m = common_mass, m2 = common_mass * common_mass;
+#pragma omp parallel for schedule(static) num_threads(thread_count(model.threads))
+    for (std::int64_t k = 0; k < n; ++k) {
+      ax[k] *= m;
+      ay[k] *= m;
+      if constexpr (kContinuity) density_rate[k] *= m;
+      if constexpr (kViscosity) heating[k] *= m2;
+    }
+  }
 }
 
 }  // namespace
@@ -351,41 +383,52 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   const double* y = p.y.data();
   double* __restrict sum = density;
   const std::uint32_t* start = grid.cell_start().data();
+  const double common_mass = uniform_mass(mass, n);
+  auto pair_sweep = [&](auto uniform) {
+    constexpr bool kUniform = decltype(uniform)::value;
 #pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
-  for (std::int64_t k = 0; k < n; ++k)
-    sum[k] = mass[k];
-  for_each_cell_forward(
-      grid, model_.threads,
-      [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
-        for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
-          const double xi = x[i], yi = y[i], mi = mass[i];
-          Lanes vector_sum(0.0);
-          double scalar_sum = 0.0;
-          for_each_forward_segment(
-              stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
-                  using T = decltype(lanes);
-                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
-                  const T r2 = dx * dx + dy * dy;
-                  if (outside_support(r2, skip_r2)) return;
-                  const T w = spline_value(sqrt_of(r2) * inv_h);
-                  if constexpr (std::is_same_v<T, double>) {
-                    scalar_sum += load<T>(mass + j) * w;
-                  } else {
-                    vector_sum += load<T>(mass + j) * w;
-                  }
-                  store(sum + j, load<T>(sum + j) + mi * w);
+    for (std::int64_t k = 0; k < n; ++k)
+      sum[k] = kUniform ? 1.0 : mass[k];
+    for_each_cell_forward(
+        grid, model_.threads,
+        [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
+          for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+            const double xi = x[i], yi = y[i], mi = kUniform ? 1.0 : mass[i];
+            Lanes vector_sum(0.0);
+            double scalar_sum = 0.0;
+            for_each_forward_segment(
+                stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
+                  for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+                    using T = decltype(lanes);
+                    const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+                    const T r2 = dx * dx + dy * dy;
+                    if (outside_support(r2, skip_r2)) return;
+                    const T w = spline_value(sqrt_of(r2) * inv_h);
+                    if constexpr (std::is_same_v<T, double>) {
+                      scalar_sum += mass_of<kUniform, T>(mass + j) * w;
+                    } else {
+                      vector_sum += mass_of<kUniform, T>(mass + j) * w;
+                    }
+                    store(sum + j, load<T>(sum + j) + mi * w);
+                  });
                 });
-              });
-          sum[i] += sum_of(vector_sum) + scalar_sum;
-        }
-      });
+            sum[i] += sum_of(vector_sum) + scalar_sum;
+          }
+        });
+  };
+  if (common_mass > 0.0) {
+    pair_sweep(std::true_type{});
+  } else {
+    pair_sweep(std::false_type{});
+  }
+  // sum[k] is sum_j m_j f(q_ij), or sum_j f(q_ij) when the masses are all common_mass.
+  const double sum_mass = common_mass > 0.0 ? common_mass : 1.0;
 
   const bool wall_density = walls_ && model_.walls.in_density;
   if (!wall_density) {
 #pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
     for (std::int64_t k = 0; k < n; ++k) {
-      density[k] = value_norm * sum[k];
+      density[k] = value_norm * (sum_mass * sum[k]);
       set_pressure(k);
     }
     return;
@@ -405,7 +448,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
           wall_sum += wall_mass[j] * spline_value(std::sqrt(dx * dx + dy * dy) * inv_h);
         }
       }
-      density[i] = value_norm * (sum[i] + wall_sum);
+      density[i] = value_norm * (sum_mass * sum[i] + wall_sum);
       set_pressure(i);
     }
   });
@@ -415,11 +458,21 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   const bool viscosity = model_.viscosity.active();
   const bool continuity = model_.density_method == DensityMethod::continuity;
   if (viscosity) heating_.resize(grid.cell_start().back());
+  const double common_mass =
+      uniform_mass(p.mass.data(), static_cast<std::int64_t>(grid.cell_start().back()));
   auto run = [&](auto viscous, auto continuous) {
-    force_sweep_impl<decltype(viscous)::value, decltype(continuous)::value>(
-        grid, model_, p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.mass.data(),
-        p.density.data(), pressure_over_rho2_.data(), p.ax.data(), p.ay.data(),
-        p.density_rate.data(), heating_.data());
+    auto sweep = [&](auto uniform) {
+      force_sweep_impl<decltype(viscous)::value, decltype(continuous)::value,
+                       decltype(uniform)::value>(
+          grid, model_, p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.mass.data(),
+          p.density.data(), pressure_over_rho2_.data(), p.ax.data(), p.ay.data(),
+          p.density_rate.data(), heating_.data(), common_mass);
+    };
+    if (common_mass > 0.0) {
+      sweep(std::true_type{});
+    } else {
+      sweep(std::false_type{});
+    }
   };
   using yes = std::true_type;
   using no = std::false_type;
