@@ -170,11 +170,11 @@ TEST(TaylorGreen, HasTheDocumentedSettings) {
 // taylor_green_shifted.toml: the settings its comments (and docs/NUMERICS.md) justify.
 TEST(TaylorGreen, ShiftedHasTheDocumentedSettings) {
   const Scene scene = sph::scene::load_scene(scene_path("taylor_green_shifted"));
-  EXPECT_EQ(scene.sim.shifting.coefficient, 2.0);
+  EXPECT_EQ(scene.sim.shifting.coefficient, 3.0);
   EXPECT_TRUE(scene.sim.shifting.correct_velocity);
   EXPECT_EQ(scene.lattice.lattice, sph::Lattice::hex);
   EXPECT_EQ(scene.lattice.h_over_dx, 2.0);
-  EXPECT_EQ(scene.lattice.jitter, 0.1);
+  EXPECT_EQ(scene.lattice.jitter, 0.05);
   EXPECT_EQ(scene.sim.fluid.background_pressure, 100.0);
   EXPECT_EQ(scene.sim.fluid.density, sph::DensityMethod::summation);
 }

@@ -164,14 +164,15 @@ TEST(Shifting, TaylorCorrectionReproducesALinearFieldExactly) {
   EXPECT_EQ(t.particles.vx, vx);
 }
 
-/// A jittered Taylor-Green vortex (hex, h/dx = 2, jitter 0.1 dx, the background pressure
-/// subtracted) at n^2 nominal particles, with or without shifting (A = 2).
+/// A jittered Taylor-Green vortex (hex, h/dx = 2, jitter 0.05 dx, the background pressure
+/// subtracted: taylor_green_shifted.toml's settings) at spacing `spacing`, with or without
+/// shifting (A = 3).
 testing::State taylor_green_state(double spacing, bool shifted) {
   testing::State s =
-      testing::lattice_state(1.0, 1.0, spacing, testing::taylor_green, 0.1, Lattice::hex, 2.0);
+      testing::lattice_state(1.0, 1.0, spacing, testing::taylor_green, 0.05, Lattice::hex, 2.0);
   s.params.fluid.background_pressure = 100.0;  // c^2 rho0 / gamma (docs/NUMERICS.md)
   s.params.threads = 1;  // one thread unless a test asks for more (the machine may be shared)
-  if (shifted) s.params.shifting.coefficient = 2.0;
+  if (shifted) s.params.shifting.coefficient = 3.0;
   return s;
 }
 
@@ -206,9 +207,9 @@ TEST(Shifting, SameBitsOnOneAndTwoThreads) {
 // Leapfrog keeps v(n+1/2) apart from the evaluation's velocity when a force reads the
 // velocity (artificial viscosity); the shift must correct both. With alpha = 1e-12 the
 // forces are those of the inviscid run to ~1e-12, so after 20 steps the two runs (one on
-// each code path) must agree to 1e-9 in every velocity (measured 4e-13). Correcting a stale
+// each code path) must agree to 1e-9 in every velocity (measured 3e-13). Correcting a stale
 // copy of v(n+1/2), or taking the gradient from the prediction v(n+1) instead, made them
-// differ by 2e-2 and 3e-4.
+// differ by 2e-2 and 3e-4 (at A = 2, jitter 0.1).
 TEST(Shifting, LeapfrogCorrectsTheHalfStepVelocityToo) {
   testing::State a = taylor_green_state(1.0 / 20.0, true);
   testing::State b = taylor_green_state(1.0 / 20.0, true);
@@ -287,8 +288,8 @@ std::array<double, 2> taylor_green_metrics(testing::State s, double t_end) {
 
 // The point of shifting (docs/NUMERICS.md "Particle shifting"): on the inviscid vortex at
 // 30^2 particles, t = 0.5, the shifted run's L1 speed error is under 0.05 and under a third
-// of the plain run's (measured 0.034 against 0.15), and its kinetic energy ratio within 2 %
-// of 1 (measured 0.991). About 2 s.
+// of the plain run's on the same lattice (measured 0.032 against 0.19), and its kinetic
+// energy ratio within 1 % of 1 (measured 0.9975; plain 0.962). About 1 s.
 TEST(Shifting, TaylorGreenIsMoreAccurateThanPlain) {
   const auto plain = taylor_green_metrics(taylor_green_state(1.0 / 30.0, false), 0.5);
   const auto shifted = taylor_green_metrics(taylor_green_state(1.0 / 30.0, true), 0.5);
@@ -296,7 +297,7 @@ TEST(Shifting, TaylorGreenIsMoreAccurateThanPlain) {
               shifted[0], shifted[1]);
   EXPECT_LT(shifted[1], 0.05);
   EXPECT_LT(shifted[1], plain[1] / 3.0);
-  EXPECT_NEAR(shifted[0], 1.0, 0.02);
+  EXPECT_NEAR(shifted[0], 1.0, 0.01);
 }
 
 }  // namespace

@@ -111,14 +111,16 @@ def tg_variants(runner, cfg, outdir):
 
 
 # Particle shifting (docs/NUMERICS.md "Particle shifting"): taylor_green_shifted.toml and the
-# settings it was chosen from, each a --set away from it. (name, label, sets)
+# settings it was chosen from, each one --set away from it. (name, what differs, sets)
 SHIFT_VARIANTS = [
-    ("plain", "no shifting (same lattice)", ["shifting.coefficient=0"]),
-    ("shifted", "shifting A 2, Taylor-corrected (the scene)", []),
-    ("uncorrected", "shifting A 2, no velocity correction", ["shifting.correct_velocity=false"]),
-    ("a4", "shifting A 4 (Sun et al. 2017), Taylor-corrected", ["shifting.coefficient=4"]),
-    ("hdx1.5", "shifting A 2, Taylor-corrected, h/dx 1.5", ["particles.h_over_dx=1.5"]),
-    ("nojitter", "shifting A 2, Taylor-corrected, no jitter", ["particles.jitter=0"]),
+    ("plain", "the same lattice", ["shifting.coefficient=0"]),
+    ("shifted", "the scene", []),
+    ("uncorrected", "changed: no velocity correction", ["shifting.correct_velocity=false"]),
+    ("a2", "changed: A", ["shifting.coefficient=2"]),
+    ("a4", "changed: A, Sun et al.'s", ["shifting.coefficient=4"]),
+    ("jitter0.1", "changed: jitter", ["particles.jitter=0.1"]),
+    ("nojitter", "changed: jitter", ["particles.jitter=0"]),
+    ("hdx1.5", "changed: h/dx", ["particles.h_over_dx=1.5"]),
 ]
 
 
@@ -143,7 +145,11 @@ def tg_shifting(runner, cfg, outdir):
             e0 = r.diag["total_energy"][0]
             m = tg_metrics(r, [t for t in cfg["tg_times"] if t <= t_end])
             for t, (ke, l1, td) in m.items():
-                rows.append(dict(n=n, variant=name, label=label,
+                shift = sc["shifting"]
+                method = (f"shifting A {shift['coefficient']:g}, "
+                          + ("Taylor-corrected" if shift["correct_velocity"] else "uncorrected")
+                          if shift["coefficient"] > 0 else "no shifting")
+                rows.append(dict(n=n, variant=name, label=f"{method} ({label})",
                                  coefficient=sc["shifting"]["coefficient"],
                                  correct_velocity=sc["shifting"]["correct_velocity"],
                                  lattice=sc["particles"]["lattice"],

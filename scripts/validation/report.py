@@ -95,8 +95,8 @@ def main():
                       ev=r["force_evaluations"]) for r in wp if int(r["n"]) == n0 and r["status"] == "completed"]
         cands += [dict(label=f"leapfrog cfl 0.25, {r.get('lattice', 'square')} h/dx {r['h_over_dx']}, {r['eos']}, jitter {r['jitter']}", ke=r["ke_ratio"], l1=r["l1"],
                        wall=r["wall_s"], ev="") for r in var if num(r["t"]) == t0 and r["status"] == "completed"]
-        cands += [dict(label=f"leapfrog cfl 0.25, {r['label']}, {r['lattice']} h/dx {r['h_over_dx']}, jitter {r['jitter']} "
-                             f"(taylor_green_shifted.toml{'' if r['variant'] == 'shifted' else ' with one change'})",
+        cands += [dict(label=f"leapfrog cfl 0.25, {r['label']}, {r['lattice']} h/dx {r['h_over_dx']}, jitter {r['jitter']}, "
+                             f"taylor_green_shifted.toml{'' if r['variant'] == 'shifted' else ' with one change'}",
                        ke=r["ke_ratio"], l1=r["l1"], wall=r["wall_s"], ev="")
                   for r in shf if int(r["n"]) == n0 and num(r["t"]) == t0 and r["status"] == "completed"]
         cands = [c for c in cands if not math.isnan(num(c["l1"]))]
@@ -145,14 +145,16 @@ def main():
     commands("taylor_green", "tg_variants")
     if shf:
         w("### Particle shifting\n")
-        w("`taylor_green_shifted.toml` (hex, h/dx 2, lattice jittered by 0.1 dx, `[shifting]` A = 2 with the Taylor "
+        w("`taylor_green_shifted.toml` (hex, h/dx 2, lattice jittered by 0.05 dx, `[shifting]` A = 3 with the Taylor "
           "velocity correction; docs/NUMERICS.md \"Particle shifting\") next to the same lattice without shifting, and "
-          "one change at a time. Energy drift = (E(t) - E(0)) / |E(0)| of the CSV's total energy: shifting is not "
-          "conservative (most of the loss to t = 0.5 is the internal energy of the jittered lattice's initial density "
-          "noise, which the shift smooths away).\n")
-        w(table(["particles", "variant", "t", "KE(t)/KE(0)", "L1", "energy drift", "status", "wall s (whole run)"],
-                [[f"{r['n']}^2", r["label"], f(r["t"]), f(r["ke_ratio"], 4), f(r["l1"]), pct(r["energy_drift"]),
-                  r["status"], f(r["wall_s"])] for r in shf]))
+          "one change at a time (in brackets). Energy drift = (E(t) - E(0)) / |E(0)| of the CSV's total energy: shifting is not "
+          "conservative: a weak shift loses the internal energy of the particle noise it smooths away (at first "
+          "the jittered lattice's own density noise, so the loss grows with the jitter), a strong one (A >= 4) adds "
+          "energy.\n")
+        w(table(["particles", "variant", "h/dx", "jitter", "t", "KE(t)/KE(0)", "L1", "energy drift", "status",
+                 "wall s (whole run)"],
+                [[f"{r['n']}^2", r["label"], r["h_over_dx"], r["jitter"], f(r["t"]), f(r["ke_ratio"], 4), f(r["l1"]),
+                  pct(r["energy_drift"]), r["status"], f(r["wall_s"])] for r in shf]))
         commands("tg_shifting")
 
     # ------------------------------------------------------------------ 2. wave
