@@ -297,6 +297,21 @@ def main():
             body.append(["inviscid vortical flow (taylor_green, shear_layer)", f"{pick['method']}, cfl {pick['cfl']}",
                          f"{f(pick['wall_s'])} s, {pick['force_evaluations']} force evaluations to t = 1 at {n0}^2; L1 {f(pick['l1'])}",
                          "cheapest run within 5 % of the smallest L1 at this resolution, inside its stable cfl range"])
+    if shf:
+        # The accuracy goal's method: the shipped shifted scene, against the same lattice
+        # without shifting, at the largest resolution run at 50^2 or below, t = 0.5.
+        ns = [int(r["n"]) for r in shf if int(r["n"]) <= 50]
+        if ns:
+            n1 = max(ns)
+            at = {r["variant"]: r for r in shf if int(r["n"]) == n1 and num(r["t"]) == 0.5 and r["status"] == "completed"}
+            s, p = at.get("shifted"), at.get("plain")
+            if s:
+                tmax = f(max(num(r["t"]) for r in shf if int(r["n"]) == n1 and r["variant"] == "shifted"))
+                cost = f"{f(s['wall_s'])} s to t = {tmax}" + (f" against {f(p['wall_s'])} s unshifted" if p else "")
+                body.append(["inviscid vortical flow, accuracy first (issue 4's goal)",
+                             "taylor_green_shifted.toml: leapfrog, cfl 0.25, particle shifting A 3, hex h/dx 2, jitter 0.05",
+                             f"KE {f(s['ke_ratio'], 4)}, L1 {f(s['l1'])} at t = 0.5, {n1}^2; {cost}; energy drift {f(s['energy_drift'])}",
+                             "meets the goal: KE within 1 %, L1 under 0.03 (section Particle shifting); shifting is not conservative"])
     if wv:
         for e in ("isothermal", "tait"):
             good = [r for r in wv if r["eos"] == e and int(r["ppw"]) == 100 and abs(num(r["error"])) <= 0.01]
