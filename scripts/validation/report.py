@@ -309,7 +309,9 @@ def main():
                 tmax = f(max(num(r["t"]) for r in shf if int(r["n"]) == n1 and r["variant"] == "shifted"))
                 cost = f"{f(s['wall_s'])} s to t = {tmax}" + (f" against {f(p['wall_s'])} s unshifted" if p else "")
                 body.append(["inviscid vortical flow, accuracy first (issue 4's goal)",
-                             "taylor_green_shifted.toml: leapfrog, cfl 0.25, particle shifting A 3, hex h/dx 2, jitter 0.05",
+                             f"taylor_green_shifted.toml: particle shifting A {s['coefficient']}"
+                             f"{', Taylor-corrected' if s['correct_velocity'] == 'True' else ''}, {s['lattice']} h/dx "
+                             f"{s['h_over_dx']}, jitter {s['jitter']}",
                              f"KE {f(s['ke_ratio'], 4)}, L1 {f(s['l1'])} at t = 0.5, {n1}^2; {cost}; energy drift {f(s['energy_drift'])}",
                              "meets the goal: KE within 1 %, L1 under 0.03 (section Particle shifting); shifting is not conservative"])
     if wv:
