@@ -183,7 +183,7 @@ def work_precision():
     py = rows("pysph.csv")
     for xcol, xlabel, fname in (("wall_s", "wall-clock seconds to t = 1 (one thread)", "work_precision_wall.png"),
                                 ("force_evaluations", "force evaluations to t = 1", "work_precision_evals.png")):
-        fig, ax = plt.subplots(figsize=(8, 5.5))
+        fig, ax = plt.subplots(figsize=(11, 5.5))
         marks = {n: m for n, m in zip(sorted({int(x["n"]) for x in r}), "osD^v")}
         for integ in INTEGRATORS:
             for n, m in marks.items():
@@ -193,6 +193,15 @@ def work_precision():
                               label=f"{integ} {n}^2 (cfl {', '.join(x['cfl'] for x in xs)})", ms=5)
         pts = [(num(x[xcol]), num(x["l1"])) for x in r if np.isfinite(num(x["l1"]))]
         labels_all = [x for x in r if np.isfinite(num(x["l1"]))]
+        if xcol == "wall_s":
+            # The shipped shifted vortex (tg_shifting.csv: its runs end at t = 1, so their wall
+            # time is to t = 1 as here); its runs count no force evaluations, so only here.
+            shf = [x for x in rows("tg_shifting.csv") if x["variant"] == "shifted" and num(x["t"]) == 1.0
+                   and x["status"] == "completed" and np.isfinite(num(x["l1"]))]
+            for x in sorted(shf, key=lambda x: int(x["n"])):
+                ax.loglog([num(x["wall_s"])], [num(x["l1"])], "P", ms=10, color="purple" if int(x["n"]) <= 50 else "indigo",
+                          label=f"leapfrog + shifting {x['n']}^2 (taylor_green_shifted.toml)")
+                pts.append((num(x["wall_s"]), num(x["l1"])))
         okpy = [x for x in py if x.get("status") == "completed"]
         for x in okpy:
             ax.loglog([num(x[xcol])], [num(x["l1"])], "*", ms=12, label=f"PySPH {x['method']} {x['n']}^2")
@@ -203,7 +212,7 @@ def work_precision():
             note = py[0].get("note", "") if py else ""
             ax.text(0.02, 0.02, "PySPH not available: " + note[:90], transform=ax.transAxes, fontsize=8, color="0.3")
         ax.set_xlabel(xlabel); ax.set_ylabel("L1 speed error / mean exact speed at t = 1")
-        ax.set_title("Work-precision, inviscid Taylor-Green vortex"); ax.legend(fontsize=6, ncol=2)
+        ax.set_title("Work-precision, inviscid Taylor-Green vortex"); ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
         save(fig, fname)
 
 
