@@ -78,6 +78,9 @@ void BM_Step(benchmark::State& state) {
   sph::scene::Scene scene =
       sph::bench::default_scene(state.range(0), static_cast<int>(state.range(1)));
   sph::Simulation sim(scene.sim, sph::scene::make_particles(scene));
+  // The first step sorts the lattice's row order into cell order, a full shuffle the later
+  // steps never repeat (the order then changes little): outside the timed loop.
+  sim.step();
   for (auto _ : state) {
     sim.step();
     benchmark::DoNotOptimize(sim.diagnostics());

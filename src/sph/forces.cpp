@@ -157,12 +157,13 @@ template <class Body>
 /// The common mass of particles [0, n) when they all have the same (the lattice scenes'
 /// case), else 0. The sweeps then sum the pair terms without the masses and multiply once
 /// per particle: m sum_j W_ij instead of sum_j m W_ij (the same sum up to rounding).
-double uniform_mass(const double* mass, std::int64_t n) {
+double uniform_mass(const double* mass, std::int64_t n, int threads) {
   if (n == 0) return 0.0;
-  for (std::int64_t k = 1; k < n; ++k) {
-    if (mass[k] != mass[0]) return 0.0;
-  }
-  return mass[0];
+  bool equal = true;
+#pragma omp parallel for reduction(&& : equal) schedule(static) num_threads(thread_count(threads))
+  for (std::int64_t k = 1; k < n; ++k)
+    equal = equal && mass[k] == mass[0];
+  return equal ? mass[0] : 0.0;
 }
 
 /// The mass of j in a pair term: 1 when all are equal (kUniform; multiplied in afterwards).
@@ -361,6 +362,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   double* pressure = p.pressure.data();
   pressure_over_rho2_.resize(static_cast<std::size_t>(n));
   double* p_over_rho2 = pressure_over_rho2_.data();
+  common_mass_ = uniform_mass(mass, n, model_.threads);
   const double pb = model_.eos.background_pressure();
   auto set_pressure = [&](std::int64_t k) {
     pressure[k] = model_.eos.pressure(density[k]);  // (S-15) or (S-16)
@@ -383,7 +385,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   const double* y = p.y.data();
   double* __restrict sum = density;
   const std::uint32_t* start = grid.cell_start().data();
-  const double common_mass = uniform_mass(mass, n);
+  const double common_mass = common_mass_;
   auto pair_sweep = [&](auto uniform) {
     constexpr bool kUniform = decltype(uniform)::value;
 #pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
@@ -458,8 +460,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   const bool viscosity = model_.viscosity.active();
   const bool continuity = model_.density_method == DensityMethod::continuity;
   if (viscosity) heating_.resize(grid.cell_start().back());
-  const double common_mass =
-      uniform_mass(p.mass.data(), static_cast<std::int64_t>(grid.cell_start().back()));
+  const double common_mass = common_mass_;  // of the density sweep, like p/rho^2
   auto run = [&](auto viscous, auto continuous) {
     auto sweep = [&](auto uniform) {
       force_sweep_impl<decltype(viscous)::value, decltype(continuous)::value,

@@ -73,7 +73,8 @@ class ForceEvaluator {
   /// function of the positions; serial sum in memory order, so the same for any threads.
   double wall_energy(const Particles& particles, std::size_t fluid_count) const;
 
-  /// The parts of evaluate(), for benchmarks (same preconditions).
+  /// The parts of evaluate(), for benchmarks (same preconditions; force_sweep() uses the
+  /// p/rho^2 and the common mass of the last density_sweep(), on the same particles).
   void density_sweep(Particles& particles, const NeighborGrid& grid);
   double force_sweep(Particles& particles, const NeighborGrid& grid);
   /// Adds the wall force (and, with WallParams::in_density, the walls' pressure term and
@@ -85,7 +86,8 @@ class ForceEvaluator {
  private:
   ForceModel model_;
   std::vector<double> pressure_over_rho2_;  ///< (p - pb) / rho^2 of the last density sweep
-  std::vector<double> heating_;             ///< m_i sum_j m_j Pi_ij v_ij . grad W (viscosity)
+  double common_mass_ = 0.0;     ///< the last density sweep's particles' common mass; 0: unequal
+  std::vector<double> heating_;  ///< m_i sum_j m_j Pi_ij v_ij . grad W (viscosity)
   struct Walls;
   std::shared_ptr<const Walls> walls_;  ///< null: no walls
 };

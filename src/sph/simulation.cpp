@@ -548,16 +548,16 @@ struct Simulation::Impl {
     const double w = params.domain.width, hgt = params.domain.height;
     const bool closed_x = !params.domain.periodic_x, closed_y = !params.domain.periodic_y;
     auto finite = [&](std::size_t i) {
-      return std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.vx[i]) &&
-             std::isfinite(p.vy[i]) && std::isfinite(p.density[i]) && std::isfinite(p.ax[i]) &&
+      return std::isfinite(p.x[i]) & std::isfinite(p.y[i]) & std::isfinite(p.vx[i]) &
+             std::isfinite(p.vy[i]) & std::isfinite(p.density[i]) & std::isfinite(p.ax[i]) &
              std::isfinite(p.ay[i]);
     };
     // Along a closed axis the walls must keep the fluid in.
     auto outside = [&](std::size_t i) {
-      return (closed_x && !(p.x[i] >= 0.0 && p.x[i] <= w)) ||
-             (closed_y && !(p.y[i] >= 0.0 && p.y[i] <= hgt));
+      return (closed_x & !((p.x[i] >= 0.0) & (p.x[i] <= w))) |
+             (closed_y & !((p.y[i] >= 0.0) & (p.y[i] <= hgt)));
     };
-    auto in_band = [&](std::size_t i) { return p.density[i] >= low && p.density[i] <= high; };
+    auto in_band = [&](std::size_t i) { return (p.density[i] >= low) & (p.density[i] <= high); };
     // The first failing particle in memory order, whatever the number of threads.
     const auto n = static_cast<std::int64_t>(fluid);
     std::int64_t first = n;
@@ -566,7 +566,9 @@ struct Simulation::Impl {
     num_threads(thread_count(params.threads))
     for (std::int64_t k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      if (!(finite(i) && in_band(i) && !outside(i))) first = std::min(first, k);
+      // Bitwise, not short-circuit: no branch per particle, so the loop vectorises.
+      const bool good = finite(i) & in_band(i) & !outside(i);
+      first = std::min(first, good ? n : k);
     }
     if (first < n) {
       const auto i = static_cast<std::size_t>(first);
