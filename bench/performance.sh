@@ -38,15 +38,18 @@ mkdir -p "$work" "$out_dir"
 if [ "$quick" -eq 1 ]; then
   filter='particles:10000/'
   min_time=0.05
+  repetitions=1
   e2e=(--quick)
   command="bench/performance.sh --quick"
 else
   filter='.'
-  min_time=0.5
+  min_time=0.3
+  repetitions=3
   e2e=(--repeat "$repeat")
   command="bench/performance.sh --repeat $repeat"
 fi
 "$BUILD_DIR/bench/sph_bench" --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
+  --benchmark_repetitions="$repetitions" \
   --benchmark_out="$work/sph_bench.csv" --benchmark_out_format=csv
 /usr/bin/python3 bench/end_to_end.py --build "$BUILD_DIR" --out "$work/end_to_end.csv" "${e2e[@]}"
 /usr/bin/python3 bench/performance_report.py --end-to-end "$work/end_to_end.csv" \

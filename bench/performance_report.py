@@ -245,15 +245,25 @@ def main():
         parts = read_parts(args.parts)
         w("## The parts (Google Benchmark, `build/bench/sph_bench`)")
         w("")
-        w("One pass of each part over all particles, real time; ns per particle = 1e9 / "
-          "items_per_second. A step is the leapfrog step of the end-to-end runs, diagnostics "
-          "excluded.")
+        w("One pass of each part over all particles, real time, the fastest of the repetitions; "
+          "ns per particle = 1e9 / items_per_second. A step is the leapfrog step of the "
+          "end-to-end runs, diagnostics excluded. The parts run on the lattice as laid out "
+          "(at rest in its first steps), the end-to-end runs on the evolving flow.")
         w("")
         w("| part | particles | threads | ns per particle | million particles/s |")
         w("|---|---|---|---|---|")
+        # With --benchmark_repetitions each case appears several times (and as aggregates,
+        # skipped): the fastest repetition is the figure, as for the end-to-end runs.
+        fastest = {}
         for p in parts:
             if p.get("error_occurred") == "true" or not p.get("items_per_second"):
                 continue
+            if p.get("aggregate_name") or p["name"].rsplit("_", 1)[-1] in ("mean", "median", "stddev", "cv"):
+                continue
+            key = p["name"]
+            if key not in fastest or float(p["items_per_second"]) > float(fastest[key]["items_per_second"]):
+                fastest[key] = p
+        for p in fastest.values():
             name = p["name"].split("/")
             part = name[0].replace("BM_", "")
             t = next((x.split(":")[1] for x in name if x.startswith("threads:")), "?")
