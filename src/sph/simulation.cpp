@@ -558,17 +558,30 @@ struct Simulation::Impl {
              (closed_y & !((p.y[i] >= 0.0) & (p.y[i] <= hgt)));
     };
     auto in_band = [&](std::size_t i) { return (p.density[i] >= low) & (p.density[i] <= high); };
-    // The first failing particle in memory order, whatever the number of threads.
+    // First a count of the failing particles, a branch-free reduction that vectorises
+    // (x * 0 is 0 for a finite x, NaN for an infinite or NaN one); only when it is not zero
+    // the search for the first of them in memory order, whatever the number of threads.
     const auto n = static_cast<std::int64_t>(fluid);
-    std::int64_t first = n;
-#pragma omp parallel for reduction(min                       \
-                                   : first) schedule(static) \
+    std::int64_t failing = 0;
+    const double *px = p.x.data(), *py = p.y.data(), *pvx = p.vx.data(), *pvy = p.vy.data();
+    const double *prho = p.density.data(), *pax = p.ax.data(), *pay = p.ay.data();
+#pragma omp parallel for simd reduction(+ : failing) schedule(static) \
     num_threads(thread_count(params.threads))
     for (std::int64_t k = 0; k < n; ++k) {
+      const double zero = px[k] * 0.0 + py[k] * 0.0 + pvx[k] * 0.0 + pvy[k] * 0.0 + prho[k] * 0.0 +
+                          pax[k] * 0.0 + pay[k] * 0.0;
+      const bool inside = !((closed_x & !((px[k] >= 0.0) & (px[k] <= w))) |
+                            (closed_y & !((py[k] >= 0.0) & (py[k] <= hgt))));
+      const bool good = (zero == 0.0) & (prho[k] >= low) & (prho[k] <= high) & inside;
+      failing += good ? 0 : 1;
+    }
+    std::int64_t first = n;
+    for (std::int64_t k = 0; failing > 0 && k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      // Bitwise, not short-circuit: no branch per particle, so the loop vectorises.
-      const bool good = finite(i) & in_band(i) & !outside(i);
-      first = std::min(first, good ? n : k);
+      if (!(finite(i) & in_band(i) & !outside(i))) {
+        first = k;
+        break;
+      }
     }
     if (first < n) {
       const auto i = static_cast<std::size_t>(first);
