@@ -6,9 +6,10 @@ isothermal EOS, no viscosity, leapfrog, diagnostics.csv row at every step) for e
 particle count and thread count, each in its own process, and reads from its run.json the
 time-step loop's particle-steps per second (neighbour search, reordering, density, forces,
 integration and diagnostics; start-up and the first and last particle dumps excluded) and
-the process's peak resident memory. Each case is run --repeat times: the fastest run gives
-the speed figure (a load spike on a shared machine only ever slows a run down), the median
-is printed beside it, and the peak memory is the largest of the runs.
+the process's peak resident memory. Each case is run --repeat times, in rounds over all the
+cases: the fastest run gives the speed figure (a load spike on a shared machine only ever
+slows a run down), the median is printed beside it, and the peak memory is the largest of
+the runs.
 
 Usage: bench/end_to_end.py [--build DIR] [--out FILE.csv] [--particles 10000,40000,...]
                            [--threads 1,2] [--repeat N] [--work W] [--quick]
@@ -102,34 +103,40 @@ def main():
     rows = []
     example = None
     started = time.time()
+    cases = [(nominal, int(min(2000, max(10, round(args.work / nominal)))), threads)
+             for nominal in counts for threads in thread_counts]
+    results = {case: [] for case in cases}
     with tempfile.TemporaryDirectory(prefix="sph-end-to-end.") as work_dir:
-        for nominal in counts:
-            steps = int(min(2000, max(10, round(args.work / nominal))))
-            for threads in thread_counts:
-                rates, walls, peak, particles = [], [], 0, 0
-                for _ in range(args.repeat):
-                    summary, cmd = run_case(render, scene, nominal, threads, steps, work_dir)
-                    example = example or cmd
-                    rates.append(summary["particle_steps_per_second"])
-                    walls.append(summary["wall_seconds"])
-                    peak = max(peak, int(summary["peak_resident_bytes"]))
-                    particles = int(summary["particles"])
-                best, median = max(rates), statistics.median(rates)
-                row = {
-                    "nominal_particles": nominal, "particles": particles, "threads": threads,
-                    "steps": steps, "repeats": args.repeat,
-                    "best_particle_steps_per_second": "%.6g" % best,
-                    "median_particle_steps_per_second": "%.6g" % median,
-                    "best_ns_per_particle_step": "%.6g" % (1e9 / best),
-                    "median_ns_per_particle_step": "%.6g" % (1e9 / median),
-                    "peak_resident_bytes": peak,
-                    "peak_bytes_per_particle": "%.6g" % (peak / particles),
-                    "wall_seconds_best": "%.6g" % min(walls),
-                }
-                rows.append(row)
-                print("%10d %8d %7d %6d %14.3f %14.3f %12.1f %10.0f" %
-                      (nominal, particles, threads, steps, best / 1e6, median / 1e6,
-                       1e9 / best, peak / particles), flush=True)
+        # Round by round over all the cases, not one case's repeats in a row: a slow spell of
+        # a shared machine then costs one run of several cases, not every run of one.
+        for _ in range(args.repeat):
+            for case in cases:
+                nominal, steps, threads = case
+                summary, cmd = run_case(render, scene, nominal, threads, steps, work_dir)
+                example = example or cmd
+                results[case].append(summary)
+    for case in cases:
+        nominal, steps, threads = case
+        runs = results[case]
+        rates = [r["particle_steps_per_second"] for r in runs]
+        walls = [r["wall_seconds"] for r in runs]
+        peak = max(int(r["peak_resident_bytes"]) for r in runs)
+        particles = int(runs[0]["particles"])
+        best, median = max(rates), statistics.median(rates)
+        rows.append({
+            "nominal_particles": nominal, "particles": particles, "threads": threads,
+            "steps": steps, "repeats": args.repeat,
+            "best_particle_steps_per_second": "%.6g" % best,
+            "median_particle_steps_per_second": "%.6g" % median,
+            "best_ns_per_particle_step": "%.6g" % (1e9 / best),
+            "median_ns_per_particle_step": "%.6g" % (1e9 / median),
+            "peak_resident_bytes": peak,
+            "peak_bytes_per_particle": "%.6g" % (peak / particles),
+            "wall_seconds_best": "%.6g" % min(walls),
+        })
+        print("%10d %8d %7d %6d %14.3f %14.3f %12.1f %10.0f" %
+              (nominal, particles, threads, steps, best / 1e6, median / 1e6, 1e9 / best,
+               peak / particles), flush=True)
     with open(args.out, "w", newline="") as f:
         f.write("# sph2d end-to-end benchmark (bench/end_to_end.py); %s; %d CPUs; %s UTC\n" %
                 (cpu_model(), os.cpu_count(), time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime())))
