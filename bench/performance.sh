@@ -30,8 +30,12 @@ if [ "$quick" -eq 1 ]; then
 else
   out_dir=${out_dir:-docs}
 fi
-[ -x "$BUILD_DIR/bench/sph_bench" ] && [ -x "$BUILD_DIR/src/app/sph-render" ] ||
-  BUILD_DIR="$BUILD_DIR" scripts/build.sh -DSPH_BUILD_BENCH=ON
+# Configure where the tree is missing or has the benchmarks off (its other settings stay),
+# then bring both binaries up to date: never a stale one.
+if ! grep -qs '^SPH_BUILD_BENCH:BOOL=ON' "$BUILD_DIR/CMakeCache.txt"; then
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSPH_BUILD_BENCH=ON > /dev/null
+fi
+cmake --build "$BUILD_DIR" --target sph-render sph_bench -j "$(nproc)"
 work="$BUILD_DIR/performance-work"
 mkdir -p "$work" "$out_dir"
 

@@ -53,29 +53,35 @@ def fmt(v, digits=3):
     return "%.*g" % (digits, v)
 
 
+def finish(fig, ax, ylabel, title, path):
+    """The charts' common frame: N on a log axis, labels, grid, legend; saved and closed."""
+    ax.set_xscale("log")
+    ax.set_xlabel("particles N")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def machine():
-    model, cores = "unknown CPU", os.cpu_count()
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-        with open("/proc/meminfo") as f:
-            mem = int(f.readline().split()[1]) / 2 ** 20
-    except OSError:
-        mem = 0
-    flags = ""
+    model, mem, flags = "unknown CPU", 0.0, ""
     try:
         with open("/proc/cpuinfo") as f:
             text = f.read()
+        model = next((ln.split(":", 1)[1].strip() for ln in text.splitlines()
+                      if ln.startswith("model name")), model)
         simd = [x for x in ("avx512f", "avx2", "sse4_2") if " %s " % x in text]
         flags = ", widest SIMD: %s" % simd[0] if simd else ""
+        with open("/proc/meminfo") as f:
+            mem = int(f.readline().split()[1]) / 2 ** 20
     except OSError:
         pass
     gcc = subprocess.run(["g++", "--version"], stdout=subprocess.PIPE, text=True).stdout
     gcc = gcc.splitlines()[0] if gcc else "g++ unknown"
-    return "%s, %d CPUs, %.0f GiB%s; %s; Linux %s" % (model, cores, mem, flags, gcc,
+    return "%s, %d CPUs, %.0f GiB%s; %s; Linux %s" % (model, os.cpu_count(), mem, flags, gcc,
                                                       platform.release())
 
 
@@ -126,16 +132,10 @@ def main():
         ax.axhline(1e9 / rate, ls=":", color="grey")
         ax.text(min(r["particles"] for r in rows), 1e9 / rate,
                 " " + name + " (issue 5, 160k)", va="bottom", fontsize=7, color="grey")
-    ax.set_xscale("log")
     ax.set_ylim(bottom=0)
-    ax.set_xlabel("particles N")
-    ax.set_ylabel("ns per particle-step (lower is better)")
-    ax.set_title("sph-render end to end, default scene, rendering off", fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(figdir, "ns_per_particle_step.png"), dpi=110)
-    plt.close(fig)
+    finish(fig, ax, "ns per particle-step (lower is better)",
+           "sph-render end to end, default scene, rendering off",
+           os.path.join(figdir, "ns_per_particle_step.png"))
 
     # Chart 2: thread scaling.
     fig, ax = plt.subplots(figsize=(7, 3.6))
@@ -149,16 +149,9 @@ def main():
                     "o-", label="%d threads / %d" % (t, base))
         ax.axhline(SCALING_TARGET, ls="--", color="grey", label="target %.1fx" % SCALING_TARGET)
         ax.axhline(threads[-1], ls=":", color="grey", label="ideal %dx" % threads[-1])
-    ax.set_xscale("log")
     ax.set_ylim(0, max(threads) + 0.3)
-    ax.set_xlabel("particles N")
-    ax.set_ylabel("speed-up")
-    ax.set_title("Thread scaling (fastest runs)", fontsize=10)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(figdir, "thread_scaling.png"), dpi=110)
-    plt.close(fig)
+    finish(fig, ax, "speed-up", "Thread scaling (fastest runs)",
+           os.path.join(figdir, "thread_scaling.png"))
 
     # Targets, each read from the rows.
     def rate(n, t):
@@ -273,7 +266,7 @@ def main():
             count = "%d" % float(count) if count not in ("", "?") else count
             w("| %s | %s | %s | %.1f | %.2f |" % (part, count, t, 1e9 / items, items / 1e6))
         w("")
-    notes = os.path.join(args.out_dir, "performance", "notes.md")
+    notes = os.path.join(ROOT, "docs", "performance", "notes.md")  # hand-written, in the tree
     if os.path.exists(notes):
         with open(notes) as f:
             w(f.read().rstrip())

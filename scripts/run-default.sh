@@ -8,6 +8,12 @@ cd "$(dirname "$0")/.."
 OUT=${1:-out/taylor_green}
 shift || true
 scripts/install-deps.sh
-scripts/build.sh -DSPH_BUILD_TESTS=OFF -DSPH_BUILD_BENCH=OFF
+# A fresh tree is configured without the tests and benchmarks; an existing one keeps its
+# settings (so running this after scripts/test.sh does not switch the tests off).
+if [ ! -f build/CMakeCache.txt ]; then
+  scripts/build.sh -DSPH_BUILD_TESTS=OFF -DSPH_BUILD_BENCH=OFF
+else
+  cmake --build build --target sph-render -j "$(nproc)"
+fi
 ./build/src/app/sph-render assets/scenes/taylor_green.toml --out "$OUT" --video "$@"
 echo "run-default: outputs in $OUT (frames/, diagnostics.csv, diagnostics.png, run.json, video)"

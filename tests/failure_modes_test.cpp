@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "core_fixtures.hpp"
@@ -148,6 +150,56 @@ TEST(FailureModes, SquareLatticeAtRestIsUnstableAtHOverDx13) {
     speed[k++] = max_speed(sim.particles());
   }
   EXPECT_GT(speed[0], 10.0 * speed[1]) << "h/dx 1.3: " << speed[0] << ", 1.2: " << speed[1];
+}
+
+// The divergence detector ends a run at the first bad step and names the particle and the
+// cause: a non-finite velocity (here set by hand on one particle of a lattice at rest)
+// gives "non-finite state at particle <id>" of a particle that is non-finite; a particle moved by
+// 0.3 dx gives a density outside a band of 1e-3 about rho0, while the default band (0.5) lets the
+// same state run. The message is the same on 1 and 2 threads.
+TEST(Divergence, DetectorNamesTheParticleAndTheCause) {
+  std::string band_reason_one_thread;
+  for (const int threads : {1, 2}) {
+    testing::State s = testing::lattice_state(1.0, 1.0, 0.05, testing::at_rest);
+    s.params.threads = threads;
+    testing::State bad = s;
+    bad.particles.vx[57] = std::numeric_limits<double>::infinity();
+    Simulation non_finite(bad.params, bad.particles);
+    EXPECT_EQ(non_finite.step(), StepStatus::diverged);
+    // The infinity spreads to the neighbours' densities within the step; the message names
+    // the first non-finite particle in memory order, and that particle is non-finite.
+    const std::string reason = non_finite.divergence_reason();
+    const std::string tag = "non-finite state at particle ";
+    const std::size_t at = reason.find(tag);
+    ASSERT_NE(at, std::string::npos) << reason;
+    const auto named = static_cast<std::uint32_t>(std::stoul(reason.substr(at + tag.size())));
+    const Particles& q = non_finite.particles();
+    bool found = false;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (q.id[i] != named) continue;
+      found = true;
+      EXPECT_FALSE(std::isfinite(q.x[i]) && std::isfinite(q.vx[i]) && std::isfinite(q.ax[i]) &&
+                   std::isfinite(q.y[i]) && std::isfinite(q.vy[i]) && std::isfinite(q.ay[i]) &&
+                   std::isfinite(q.density[i]))
+          << reason;
+    }
+    EXPECT_TRUE(found) << reason;
+
+    testing::State moved = s;
+    moved.particles.x[57] += 0.3 * 0.05;
+    Simulation loose(moved.params, moved.particles);
+    EXPECT_EQ(loose.step(), StepStatus::ok) << loose.divergence_reason();
+    moved.params.divergence.max_density_deviation = 1e-3;
+    Simulation tight(moved.params, moved.particles);
+    EXPECT_EQ(tight.step(), StepStatus::diverged);
+    EXPECT_NE(tight.divergence_reason().find("left the band"), std::string::npos)
+        << tight.divergence_reason();
+    if (threads == 1) {
+      band_reason_one_thread = tight.divergence_reason();
+    } else {
+      EXPECT_EQ(tight.divergence_reason(), band_reason_one_thread);
+    }
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -57,10 +58,6 @@ void expect_same_outputs(const fs::path& a, const fs::path& b, const std::string
     EXPECT_TRUE(left.count(name)) << what << ": " << name << " only in the resumed run";
   }
   EXPECT_TRUE(left.count("diagnostics.csv")) << what;
-  EXPECT_TRUE(left.count("particles/particles_000040.csv")) << what;
-  EXPECT_TRUE(left.count("vtk/particles_000040.vtp")) << what;
-  EXPECT_TRUE(left.count("particles.pvd")) << what;
-  EXPECT_TRUE(left.count("frames/frame_000012.png")) << what;
 }
 
 /// The step a resume said it continued from ("resuming at step N").
@@ -95,6 +92,11 @@ TEST(Resume, BitIdenticalToAnUninterruptedRunForEveryIntegratorAndDensityMethod)
       ASSERT_EQ(c.exit_code, 0) << what << ": " << c.output;
       EXPECT_EQ(resumed_step(c.output), 34) << what << ": " << c.output;
       expect_same_outputs(straight, resumed, what);
+      const auto files = outputs(straight);
+      for (const char* file : {"particles/particles_000040.csv", "vtk/particles_000040.vtp",
+                               "particles.pvd", "frames/frame_000012.png"}) {
+        EXPECT_TRUE(files.count(file)) << what << ": " << file;
+      }
       const std::string summary = read_file(resumed / "run.json");
       EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos) << what;
       EXPECT_NE(summary.find("\"steps\": 40,"), std::string::npos) << what;
@@ -102,48 +104,42 @@ TEST(Resume, BitIdenticalToAnUninterruptedRunForEveryIntegratorAndDensityMethod)
   }
 }
 
-// Walls and gravity (the fixed wall particles share the arrays, and the dam-break scene's
-// adaptive step depends on the restored accelerations): the same bit-identity.
-TEST(Resume, BitIdenticalWithWallsAndGravity) {
-  const std::string scene = sph::testing::scene_path("dam_break");
-  if (!fs::exists(scene)) GTEST_SKIP() << scene << " not shipped";
-  const std::string args = scene + " --steps 60 --dump-every 20 --no-render --no-plot --quiet";
-  const fs::path straight = sph::testing::fresh_dir("resume", "walls");
-  const fs::path resumed = sph::testing::fresh_dir("resume", "walls_r");
+/// Runs `scene` for `steps` steps straight and, in a second folder, with checkpoints every
+/// `checkpoint_every` of simulated time, resumes the second from its last checkpoint, and
+/// expects the two folders to hold the same files, bit for bit, the last dump included.
+void expect_resume_bit_identical(const std::string& name, const std::string& extra, int steps,
+                                 const std::string& checkpoint_every) {
+  const std::string scene = sph::testing::scene_path(name);
+  ASSERT_TRUE(fs::exists(scene)) << scene;
+  const std::string args = scene + " --steps " + std::to_string(steps) +
+                           " --dump-every 20 --no-render --no-plot --quiet" + extra;
+  const fs::path straight = sph::testing::fresh_dir("resume", name);
+  const fs::path resumed = sph::testing::fresh_dir("resume", name + "_r");
   ASSERT_EQ(run_cli(args + " --out " + straight.string()).exit_code, 0);
-  const auto b = run_cli(args + " --out " + resumed.string() + " --checkpoint-every 0.001");
+  const auto b =
+      run_cli(args + " --out " + resumed.string() + " --checkpoint-every " + checkpoint_every);
   ASSERT_EQ(b.exit_code, 0) << b.output;
   ASSERT_TRUE(fs::exists(resumed / "checkpoint.bin"));
   const auto c = run_cli("--resume " + resumed.string() + " --no-plot");
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_GT(resumed_step(c.output), 0) << c.output;
-  EXPECT_LT(resumed_step(c.output), 60) << c.output;
-  const auto left = outputs(straight);
-  EXPECT_TRUE(left == outputs(resumed));
-  EXPECT_TRUE(left.count("particles/particles_000060.csv"));
+  EXPECT_LT(resumed_step(c.output), steps) << c.output;
+  expect_same_outputs(straight, resumed, name);
+  char last[64];
+  std::snprintf(last, sizeof last, "particles/particles_%06d.csv", steps);
+  EXPECT_TRUE(outputs(straight).count(last)) << name;
+}
+
+// Walls and gravity (the fixed wall particles share the arrays, and the dam-break scene's
+// adaptive step depends on the restored accelerations): the same bit-identity.
+TEST(Resume, BitIdenticalWithWallsAndGravity) {
+  expect_resume_bit_identical("dam_break", "", 60, "0.001");
 }
 
 // Particle shifting carries nothing from step to step (the shift and its correction are
 // recomputed from the restored arrays), so a resumed shifted run is bit-identical too.
 TEST(Resume, BitIdenticalWithParticleShifting) {
-  const std::string scene = sph::testing::scene_path("taylor_green_shifted");
-  if (!fs::exists(scene)) GTEST_SKIP() << scene << " not shipped";
-  const std::string args = scene +
-                           " --steps 40 --dump-every 10 --no-render --no-plot --quiet"
-                           " --set particles.spacing=0.04";
-  const fs::path straight = sph::testing::fresh_dir("resume", "shifted");
-  const fs::path resumed = sph::testing::fresh_dir("resume", "shifted_r");
-  ASSERT_EQ(run_cli(args + " --out " + straight.string()).exit_code, 0);
-  const auto b = run_cli(args + " --out " + resumed.string() + " --checkpoint-every 0.03");
-  ASSERT_EQ(b.exit_code, 0) << b.output;
-  ASSERT_TRUE(fs::exists(resumed / "checkpoint.bin"));
-  const auto c = run_cli("--resume " + resumed.string() + " --no-plot");
-  ASSERT_EQ(c.exit_code, 0) << c.output;
-  EXPECT_GT(resumed_step(c.output), 0) << c.output;
-  EXPECT_LT(resumed_step(c.output), 40) << c.output;
-  const auto left = outputs(straight);
-  EXPECT_TRUE(left == outputs(resumed));
-  EXPECT_TRUE(left.count("particles/particles_000040.csv"));
+  expect_resume_bit_identical("taylor_green_shifted", " --set particles.spacing=0.04", 40, "0.03");
 }
 
 struct Damage {

@@ -113,10 +113,7 @@ constexpr std::uint32_t kLanes = static_cast<std::uint32_t>(Lanes::size());
   return a;
 }
 [[gnu::always_inline]] inline double sum_of(const Lanes& a) {
-  // A fixed pairwise order, whatever registers the lanes live in.
-  alignas(64) double lane[Lanes::size()];
-  a.copy_to(lane, stdx::vector_aligned);
-  return stdx::reduce(a);
+  return stdx::reduce(a);  // a fixed order for a given lane count
 }
 template <class T>
 [[gnu::always_inline]] inline T load(const double* p) {
@@ -152,6 +149,16 @@ template <class Body>
     body(j, Lanes{});
   for (; j < j1; ++j)
     body(j, 0.0);
+}
+
+/// The vector part of a pair loop's sums for T = Lanes, the scalar part for T = double.
+template <class T, class Vector, class Scalar>
+[[gnu::always_inline]] inline auto& part_of(Vector& vector_part, Scalar& scalar_part) {
+  if constexpr (std::is_same_v<T, double>) {
+    return scalar_part;
+  } else {
+    return vector_part;
+  }
 }
 
 /// The common mass of particles [0, n) when they all have the same (the lattice scenes'
@@ -240,13 +247,7 @@ void force_sweep_impl(const NeighborGrid& grid, const ForceModel& model, const d
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
                 for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
                   using T = decltype(lanes);
-                  PairSums<T>& sums = [&]() -> PairSums<T>& {
-                    if constexpr (std::is_same_v<T, double>) {
-                      return scalar_sums;
-                    } else {
-                      return vector_sums;
-                    }
-                  }();
+                  PairSums<T>& sums = part_of<T>(vector_sums, scalar_sums);
                   const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
                   const T r2 = dx * dx + dy * dy;
                   if (outside_support(r2, skip_r2)) return;
@@ -406,11 +407,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
                     const T r2 = dx * dx + dy * dy;
                     if (outside_support(r2, skip_r2)) return;
                     const T w = spline_value(sqrt_of(r2) * inv_h);
-                    if constexpr (std::is_same_v<T, double>) {
-                      scalar_sum += mass_of<kUniform, T>(mass + j) * w;
-                    } else {
-                      vector_sum += mass_of<kUniform, T>(mass + j) * w;
-                    }
+                    part_of<T>(vector_sum, scalar_sum) += mass_of<kUniform, T>(mass + j) * w;
                     store(sum + j, load<T>(sum + j) + mi * w);
                   });
                 });

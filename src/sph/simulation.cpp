@@ -547,38 +547,34 @@ struct Simulation::Impl {
     const auto& p = particles;
     const double w = params.domain.width, hgt = params.domain.height;
     const bool closed_x = !params.domain.periodic_x, closed_y = !params.domain.periodic_y;
-    auto finite = [&](std::size_t i) {
-      return std::isfinite(p.x[i]) & std::isfinite(p.y[i]) & std::isfinite(p.vx[i]) &
-             std::isfinite(p.vy[i]) & std::isfinite(p.density[i]) & std::isfinite(p.ax[i]) &
-             std::isfinite(p.ay[i]);
-    };
-    // Along a closed axis the walls must keep the fluid in.
-    auto outside = [&](std::size_t i) {
-      return (closed_x & !((p.x[i] >= 0.0) & (p.x[i] <= w))) |
-             (closed_y & !((p.y[i] >= 0.0) & (p.y[i] <= hgt)));
-    };
-    auto in_band = [&](std::size_t i) { return (p.density[i] >= low) & (p.density[i] <= high); };
-    // First a count of the failing particles, a branch-free reduction that vectorises
-    // (x * 0 is 0 for a finite x, NaN for an infinite or NaN one); only when it is not zero
-    // the search for the first of them in memory order, whatever the number of threads.
-    const auto n = static_cast<std::int64_t>(fluid);
-    std::int64_t failing = 0;
+    // x * 0 is 0 for a finite x and NaN for an infinite or NaN one: branch-free, so the
+    // count below vectorises.
     const double *px = p.x.data(), *py = p.y.data(), *pvx = p.vx.data(), *pvy = p.vy.data();
     const double *prho = p.density.data(), *pax = p.ax.data(), *pay = p.ay.data();
+    auto finite = [=](std::size_t i) {
+      return px[i] * 0.0 + py[i] * 0.0 + pvx[i] * 0.0 + pvy[i] * 0.0 + prho[i] * 0.0 +
+                 pax[i] * 0.0 + pay[i] * 0.0 ==
+             0.0;
+    };
+    // Along a closed axis the walls must keep the fluid in.
+    auto outside = [=](std::size_t i) {
+      return (closed_x & !((px[i] >= 0.0) & (px[i] <= w))) |
+             (closed_y & !((py[i] >= 0.0) & (py[i] <= hgt)));
+    };
+    auto good = [=](std::size_t i) {
+      return finite(i) & (prho[i] >= low) & (prho[i] <= high) & !outside(i);
+    };
+    // A count of the failing particles first; only when it is not zero the search for the
+    // first of them in memory order, so the message is the same for any number of threads.
+    const auto n = static_cast<std::int64_t>(fluid);
+    std::int64_t failing = 0;
 #pragma omp parallel for simd reduction(+ : failing) schedule(static) \
     num_threads(thread_count(params.threads))
-    for (std::int64_t k = 0; k < n; ++k) {
-      const double zero = px[k] * 0.0 + py[k] * 0.0 + pvx[k] * 0.0 + pvy[k] * 0.0 + prho[k] * 0.0 +
-                          pax[k] * 0.0 + pay[k] * 0.0;
-      const bool inside = !((closed_x & !((px[k] >= 0.0) & (px[k] <= w))) |
-                            (closed_y & !((py[k] >= 0.0) & (py[k] <= hgt))));
-      const bool good = (zero == 0.0) & (prho[k] >= low) & (prho[k] <= high) & inside;
-      failing += good ? 0 : 1;
-    }
+    for (std::int64_t k = 0; k < n; ++k)
+      failing += good(static_cast<std::size_t>(k)) ? 0 : 1;
     std::int64_t first = n;
     for (std::int64_t k = 0; failing > 0 && k < n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      if (!(finite(i) & in_band(i) & !outside(i))) {
+      if (!good(static_cast<std::size_t>(k))) {
         first = k;
         break;
       }
