@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every test runs on one OpenMP thread unless it asks for more (the determinism tests do):
+# ctest runs tests side by side on all the cores, and OpenMP threads that spin at their
+# barriers while another test holds the cores made small runs 50x slower (a CI run timed out).
+set(SPH_TEST_ENVIRONMENT "OMP_NUM_THREADS=1")
+
 # sph_add_test(NAME SOURCES... LIBS ...): one GoogleTest binary registered with CTest.
 function(sph_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -8,7 +13,8 @@ function(sph_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main sph_warnings)
   target_compile_definitions(${name} PRIVATE
     SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ENVIRONMENT ${SPH_TEST_ENVIRONMENT})
 endfunction()
 
 # One file per area, so each area's tests are listed in one place.

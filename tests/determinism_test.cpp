@@ -11,6 +11,7 @@ namespace {
 Particles run(int threads, Integrator integrator, bool viscous) {
   testing::State s = testing::lattice_state(1.0, 1.0, 0.02, testing::several_modes, 0.15);
   s.params.threads = threads;
+  s.params.min_particles_per_thread = 1;  // every requested thread, however few particles
   s.params.time.integrator = integrator;
   if (viscous) {
     s.params.fluid.viscosity.alpha = 0.5;
@@ -43,6 +44,29 @@ TEST(Determinism, SameBitsOnOneTwoAndThreeThreads) {
       }
     }
   }
+}
+
+// A run uses at most one thread per min_particles_per_thread particles (at least one), so
+// that small runs do not pay a fork and a barrier per pass: 400 particles ask for 2 threads
+// and get 1 at the default 1024 per thread, 2 at 200 per thread, and 3 threads at 200 per
+// thread get 2. Any count is valid since the bits do not depend on it.
+TEST(Determinism, SmallRunsUseFewerThreads) {
+  testing::State s = testing::lattice_state(1.0, 1.0, 0.05, testing::at_rest);
+  ASSERT_EQ(s.particles.size(), 400u);
+  auto threads_used = [&](int threads, int per_thread) {
+    testing::State t = s;
+    t.params.threads = threads;
+    t.params.min_particles_per_thread = per_thread;
+    return Simulation(t.params, t.particles).threads();
+  };
+  EXPECT_EQ(SimulationParams{}.min_particles_per_thread, 1024);
+  EXPECT_EQ(threads_used(2, 1024), 1);
+  EXPECT_EQ(threads_used(2, 200), 2);
+  EXPECT_EQ(threads_used(3, 200), 2);
+  EXPECT_EQ(threads_used(1, 1), 1);
+  EXPECT_GE(threads_used(0, 1), 1);  // the OpenMP default
+  EXPECT_THROW(threads_used(2, 0), std::invalid_argument);
+  EXPECT_THROW(threads_used(-1, 1024), std::invalid_argument);
 }
 
 }  // namespace

@@ -162,6 +162,7 @@ TEST(Divergence, DetectorNamesTheParticleAndTheCause) {
   for (const int threads : {1, 2}) {
     testing::State s = testing::lattice_state(1.0, 1.0, 0.05, testing::at_rest);
     s.params.threads = threads;
+    s.params.min_particles_per_thread = 1;  // 400 particles on 2 threads
     testing::State bad = s;
     bad.particles.vx[57] = std::numeric_limits<double>::infinity();
     Simulation non_finite(bad.params, bad.particles);

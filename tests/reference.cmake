@@ -38,7 +38,8 @@ foreach(name IN LISTS sph_reference_names)
                    $<TARGET_FILE:sph-render> $<TARGET_FILE:sph-imgdiff>
                    ${SPH_REFERENCE_METRIC} ${SPH_REFERENCE_TOLERANCE} ${name}
                    ${SPH_REFERENCE_WORK_DIR})
-  set_tests_properties(reference.${name} PROPERTIES LABELS reference TIMEOUT 300)
+  set_tests_properties(reference.${name} PROPERTIES LABELS reference TIMEOUT 300
+                                                   ENVIRONMENT ${SPH_TEST_ENVIRONMENT})
 endforeach()
 
 # As sph_add_test, with the label "reference" so that ctest -L reference runs every test here.
@@ -47,7 +48,8 @@ target_link_libraries(reference_diff_test PRIVATE sph::render GTest::gtest GTest
                                                   sph_warnings)
 add_dependencies(reference_diff_test sph-imgdiff)
 gtest_discover_tests(reference_diff_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 600 LABELS reference)
+                     PROPERTIES TIMEOUT 600 LABELS reference
+                                ENVIRONMENT ${SPH_TEST_ENVIRONMENT})
 list(JOIN sph_reference_names "," sph_reference_names_csv)
 target_compile_definitions(reference_diff_test PRIVATE
   SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SPH_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -189,6 +189,7 @@ TEST(Shifting, SameBitsOnOneAndTwoThreads) {
     for (const int threads : {1, 2}) {
       testing::State s = taylor_green_state(1.0 / 20.0, true);
       s.params.threads = threads;
+      s.params.min_particles_per_thread = 1;  // 460 particles on 2 threads
       s.params.time.integrator = integrator;
       Simulation sim(s.params, s.particles);
       for (int k = 0; k < 20; ++k)

@@ -45,6 +45,7 @@ SceneRun start(const fs::path& file, const std::vector<std::string>& overrides =
                int threads = 1) {
   SceneRun run{scene::load_scene(file, overrides), nullptr};
   run.scene.sim.threads = threads;
+  run.scene.sim.min_particles_per_thread = 1;  // every requested thread
   Particles particles = scene::make_particles(run.scene);
   run.sim = std::make_unique<Simulation>(run.scene.sim, std::move(particles));
   return run;

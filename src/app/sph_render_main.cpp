@@ -72,7 +72,8 @@ options:
                      --set fluid.viscosity.alpha=0.5 (repeatable; see docs/SCENES.md)
   --steps N          stop after N steps (also stops at time.t_end)
   --t-end T          simulated time to reach (same as --set time.t_end=T)
-  --threads N        OpenMP threads (default: all cores); results are bit-identical for any N
+  --threads N        OpenMP threads (default: all cores, at most one per 1024 particles);
+                     results are bit-identical for any N
   --dump-every K     particle dump every K steps (same as --set output.dump_every=K)
   --no-render        write no frames (the CSV, dumps and run.json only)
   --color Q          colour frames by density | speed | pressure (output.color)
@@ -506,7 +507,7 @@ int run(const Options& options) {
   summary.particles = static_cast<std::int64_t>(particle_count);
   summary.total_mass = fluid_mass(sim.particles());
   summary.t_end = scene.sim.time.t_end;
-  summary.threads = sph::thread_count(scene.sim.threads);
+  summary.threads = sim.threads();
   summary.terms = sim.active_terms();
   if (summary.terms.walls || summary.terms.gravity) {
     // METHOD.md "Energy": only the antisymmetric pair forces conserve momentum.

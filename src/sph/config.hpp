@@ -164,6 +164,12 @@ struct SimulationParams {
   ShiftingParams shifting;          ///< off by default
   double smoothing_length = 0.026;  ///< h [length]; set from LatticeParams by the lattice builder
   int threads = 0;                  ///< OpenMP threads; 0 = the OpenMP default
+  /// A run uses at most one thread per this many particles (and at least one). Each
+  /// parallel loop costs a fork and a barrier: microseconds on a quiet machine, but up to a
+  /// scheduler time slice when other processes hold the cores, which made 200-particle runs
+  /// 50x slower on two threads than on one. Results are bit-identical for any thread count,
+  /// so this changes only speed.
+  int min_particles_per_thread = 1024;
 };
 
 std::string_view to_string(EquationOfState v);

@@ -28,8 +28,18 @@ void for_each_index(std::size_t n, int threads, Body&& body) {
     body(static_cast<std::size_t>(i));
 }
 
+/// The thread count of every parallel loop of a run of `n` particles (walls included):
+/// the requested count, capped at one thread per SimulationParams::min_particles_per_thread.
+int threads_for(const SimulationParams& p, std::size_t n) {
+  const auto per_thread = static_cast<std::size_t>(std::max(p.min_particles_per_thread, 1));
+  const auto most = static_cast<int>(std::min<std::size_t>(n / per_thread, 1 << 16));
+  return std::clamp(thread_count(p.threads), 1, std::max(most, 1));
+}
+
 void check_params(const SimulationParams& p, const Particles& particles) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (p.threads < 0) fail("threads must be >= 0 (0 = the OpenMP default)");
+  if (p.min_particles_per_thread < 1) fail("min_particles_per_thread must be >= 1");
   // METHOD.md "Momentum": + g. Along a periodic axis g has no potential (the fluid would
   // gain energy at every lap), so gravity is only for closed axes.
   if ((p.fluid.gravity_x != 0.0 && p.domain.periodic_x) ||
@@ -136,6 +146,7 @@ void check_state(const SimulationState& s) {
 struct Simulation::Impl {
   SimulationParams params;
   Particles particles;
+  int threads;  ///< every parallel loop's thread count: threads_for(params, particles.size())
   ForceModel model;
   ForceEvaluator evaluator;
   NeighborGrid grid;
@@ -161,19 +172,20 @@ struct Simulation::Impl {
   Impl(const SimulationParams& p, Particles initial, Bare)
       : params(p),
         particles(std::move(initial)),
+        threads(threads_for(p, particles.size())),
         model{p.domain,
               CubicSpline(p.smoothing_length),
               EquationOfStateModel(p.fluid),
               p.fluid.viscosity,
               p.fluid.sound_speed,
               p.fluid.density,
-              p.threads,
+              threads,
               p.walls,
               p.fluid.gravity_x,
               p.fluid.gravity_y},
         evaluator(model),
         grid(p.domain, CubicSpline(p.smoothing_length).support_radius()),
-        shifter(p.shifting, p.smoothing_length, p.fluid.rest_density, p.threads) {
+        shifter(p.shifting, p.smoothing_length, p.fluid.rest_density, threads) {
     setup_walls();
   }
 
@@ -285,7 +297,7 @@ struct Simulation::Impl {
     const bool wrap_x = params.domain.periodic_x, wrap_y = params.domain.periodic_y;
     double* x = particles.x.data();
     double* y = particles.y.data();
-    for_each_index(fluid, params.threads, [&](std::size_t i) {
+    for_each_index(fluid, threads, [&](std::size_t i) {
       if (wrap_x && (x[i] < 0.0 || x[i] >= w)) x[i] -= w * std::floor(x[i] / w);
       if (wrap_y && (y[i] < 0.0 || y[i] >= hgt)) y[i] -= hgt * std::floor(y[i] / hgt);
       // floor can round a tiny negative value up to exactly the box size.
@@ -303,7 +315,6 @@ struct Simulation::Impl {
   /// accelerations); else only what the evaluation that follows does not recompute
   /// (Particles::permute_state_prefix).
   void build_grid_and_sort(bool everything = false) {
-    const int threads = params.threads;
     grid.build(particles.x.data(), particles.y.data(), fluid, threads);
     const auto& order = grid.sorted();
     if (everything) {
@@ -357,7 +368,7 @@ struct Simulation::Impl {
     const double* ay = particles.ay.data();
 #pragma omp parallel for reduction(max                        \
                                    : max_a2) schedule(static) \
-    num_threads(thread_count(params.threads))
+    num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
       max_a2 = std::max(max_a2, ax[i] * ax[i] + ay[i] * ay[i]);
     return std::sqrt(max_a2);
@@ -387,7 +398,7 @@ struct Simulation::Impl {
     const double* ax = particles.ax.data();
     const double* ay = particles.ay.data();
     std::int64_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static) num_threads(thread_count(params.threads))
+#pragma omp parallel for reduction(+ : count) schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
       count += (ax[i] * ax[i] + ay[i] * ay[i] > limit2) ? 1 : 0;
     return count;
@@ -411,7 +422,7 @@ struct Simulation::Impl {
     auto& p = particles;
     const double heat_start = heating_rate;
     const bool rate = continuity();
-    for_each_index(fluid, params.threads, [&](std::size_t i) {
+    for_each_index(fluid, threads, [&](std::size_t i) {
       p.x[i] += p.vx[i] * dt;
       p.y[i] += p.vy[i] * dt;
       p.vx[i] += p.ax[i] * dt;
@@ -428,7 +439,7 @@ struct Simulation::Impl {
     auto& p = particles;
     const double heat_start = heating_rate;
     const bool rate = continuity();
-    for_each_index(fluid, params.threads, [&](std::size_t i) {
+    for_each_index(fluid, threads, [&](std::size_t i) {
       const double vx_new = p.vx[i] + p.ax[i] * dt;
       const double vy_new = p.vy[i] + p.ay[i] * dt;
       p.x[i] += 0.5 * (p.vx[i] + vx_new) * dt;
@@ -450,7 +461,7 @@ struct Simulation::Impl {
     auto& p = particles;
     save_start();
     const bool rate = continuity();
-    for_each_index(fluid, params.threads, [&](std::size_t i) {
+    for_each_index(fluid, threads, [&](std::size_t i) {
       // Midpoint of (r, v) and the Euler prediction (r + v dt, v + a dt).
       p.x[i] = x0[i] + 0.5 * vx0[i] * dt;
       p.y[i] = y0[i] + 0.5 * vy0[i] * dt;
@@ -460,7 +471,7 @@ struct Simulation::Impl {
     });
     evaluate();  // a(n+1/2)
     const double heat_mid = heating_rate;
-    for_each_index(fluid, params.threads, [&](std::size_t i) {
+    for_each_index(fluid, threads, [&](std::size_t i) {
       const double vx_new = vx0[i] + p.ax[i] * dt;
       const double vy_new = vy0[i] + p.ay[i] * dt;
       p.x[i] = x0[i] + 0.5 * (vx0[i] + vx_new) * dt;
@@ -485,7 +496,7 @@ struct Simulation::Impl {
     if (!evaluator.reads_velocity()) {
       // Forces of the positions alone: v(n+1/2) can stay in v during the evaluation
       // (the same arithmetic as below, without the copy).
-      for_each_index(n, params.threads, [&](std::size_t i) {
+      for_each_index(n, threads, [&](std::size_t i) {
         p.vx[i] += p.ax[i] * half;  // kick
         p.vy[i] += p.ay[i] * half;
         p.x[i] += p.vx[i] * dt;  // drift
@@ -493,7 +504,7 @@ struct Simulation::Impl {
       });
       shift(dt);
       evaluate();
-      for_each_index(n, params.threads, [&](std::size_t i) {
+      for_each_index(n, threads, [&](std::size_t i) {
         p.vx[i] += p.ax[i] * half;  // kick
         p.vy[i] += p.ay[i] * half;
       });
@@ -507,7 +518,7 @@ struct Simulation::Impl {
     // With shifting, the shift reads v(n+1/2) (as on the path above) and corrects it in
     // both copies; the prediction is made from the corrected copy afterwards.
     const bool shifting = params.shifting.active();
-    for_each_index(n, params.threads, [&](std::size_t i) {
+    for_each_index(n, threads, [&](std::size_t i) {
       vx0[i] = p.vx[i] + p.ax[i] * half;  // kick
       vy0[i] = p.vy[i] + p.ay[i] * half;
       p.x[i] += vx0[i] * dt;  // drift
@@ -521,13 +532,13 @@ struct Simulation::Impl {
     });
     if (shifting) {
       shift(dt, /*half_step_too=*/true);
-      for_each_index(n, params.threads, [&](std::size_t i) {
+      for_each_index(n, threads, [&](std::size_t i) {
         p.vx[i] = vx0[i] + p.ax[i] * half;  // the prediction, from the corrected v(n+1/2)
         p.vy[i] = vy0[i] + p.ay[i] * half;
       });
     }
     evaluate();
-    for_each_index(n, params.threads, [&](std::size_t i) {
+    for_each_index(n, threads, [&](std::size_t i) {
       p.vx[i] = vx0[i] + p.ax[i] * half;  // kick
       p.vy[i] = vy0[i] + p.ay[i] * half;
       if (rate) {
@@ -569,7 +580,7 @@ struct Simulation::Impl {
     const auto n = static_cast<std::int64_t>(fluid);
     std::int64_t failing = 0;
 #pragma omp parallel for simd reduction(+ : failing) schedule(static) \
-    num_threads(thread_count(params.threads))
+    num_threads(threads)
     for (std::int64_t k = 0; k < n; ++k)
       failing += good(static_cast<std::size_t>(k)) ? 0 : 1;
     std::int64_t first = n;
@@ -673,6 +684,8 @@ const std::string& Simulation::divergence_reason() const {
   return impl_->divergence;
 }
 
+int Simulation::threads() const { return impl_->threads; }
+
 ActiveTerms Simulation::active_terms() const {
   ActiveTerms terms;
   terms.artificial_viscosity = impl_->params.fluid.viscosity.active();
@@ -707,7 +720,7 @@ Diagnostics Simulation::diagnostics() const {
   d.dissipated_energy = impl_->dissipated;
   d.dt_force_violations = impl_->last_violations;
   d.wall_energy = impl_->evaluator.wall_energy(impl_->particles, impl_->fluid);
-  measure(impl_->particles, impl_->params.fluid, d, impl_->params.threads);
+  measure(impl_->particles, impl_->params.fluid, d, impl_->threads);
   return d;
 }
 

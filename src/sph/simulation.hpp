@@ -78,6 +78,9 @@ class Simulation {
   /// Steps with at least one violation, so far.
   std::int64_t steps_with_violations() const;
   const std::string& divergence_reason() const;
+  /// The threads the run uses: SimulationParams::threads, at most one per
+  /// SimulationParams::min_particles_per_thread particles.
+  int threads() const;
   ActiveTerms active_terms() const;
   /// The current diagnostics row.
   Diagnostics diagnostics() const;
