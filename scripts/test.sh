@@ -21,12 +21,9 @@ BUILD_DIR=build scripts/validate.sh --quick
 # Google Benchmark, the end-to-end runs and docs/PERFORMANCE.md's report, into build/.
 BUILD_DIR=build bench/performance.sh --quick
 
-# Under the sanitizers everything runs 3-10x slower. Left out of this pass, and run only in
-# the release pass above: the long physics runs, each over 30 s here (together about 8 of
-# the pass's 15 CPU-minutes); the code they exercise is exercised by shorter tests too.
-SANITIZE_EXCLUDE='^(Walls\.(ChannelAtRestStaysAtRest|HydrostaticPressureProfile|LeapfrogBalancesEnergyWithWallsAndGravity|DamBreakFluidNeverEntersAWall)|StandingWave\.PeriodMatchesTheEquationOfStateSoundSpeed|Conservation\.LeapfrogConservesTotalEnergy|Integrator\.ObservedOrderOfAccuracy)$'
+# The same suite under the sanitizers (3-10x slower; about 2.5 minutes here).
 BUILD_DIR=build-sanitize scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=ON \
   -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF
-(cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900 -E "$SANITIZE_EXCLUDE")
+(cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900)
 
 scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
