@@ -366,9 +366,7 @@ struct Simulation::Impl {
     const auto n = static_cast<std::int64_t>(particles.size());
     const double* ax = particles.ax.data();
     const double* ay = particles.ay.data();
-#pragma omp parallel for reduction(max                        \
-                                   : max_a2) schedule(static) \
-    num_threads(threads)
+#pragma omp parallel for reduction(max : max_a2) schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
       max_a2 = std::max(max_a2, ax[i] * ax[i] + ay[i] * ay[i]);
     return std::sqrt(max_a2);
@@ -579,8 +577,7 @@ struct Simulation::Impl {
     // first of them in memory order, so the message is the same for any number of threads.
     const auto n = static_cast<std::int64_t>(fluid);
     std::int64_t failing = 0;
-#pragma omp parallel for simd reduction(+ : failing) schedule(static) \
-    num_threads(threads)
+#pragma omp parallel for simd reduction(+ : failing) schedule(static) num_threads(threads)
     for (std::int64_t k = 0; k < n; ++k)
       failing += good(static_cast<std::size_t>(k)) ? 0 : 1;
     std::int64_t first = n;
@@ -684,7 +681,9 @@ const std::string& Simulation::divergence_reason() const {
   return impl_->divergence;
 }
 
-int Simulation::threads() const { return impl_->threads; }
+int Simulation::threads() const {
+  return impl_->threads;
+}
 
 ActiveTerms Simulation::active_terms() const {
   ActiveTerms terms;
