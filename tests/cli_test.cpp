@@ -120,6 +120,11 @@ TEST(Cli, RunSummaryReportsSpeedAndPeakMemory) {
   EXPECT_GE(peak, 85.0 * particles);
   EXPECT_LE(peak, 256.0 * (1 << 20) + 384.0 * particles);
   EXPECT_NEAR(per_particle * particles, peak, 1e-6 * peak);
+  // The sweeps' instruction set, and the thread count used (ctest sets OMP_NUM_THREADS=1).
+  const bool isa = summary.find("\"pair_sweeps\": \"avx2\"") != std::string::npos ||
+                   summary.find("\"pair_sweeps\": \"baseline\"") != std::string::npos;
+  EXPECT_TRUE(isa) << summary;
+  EXPECT_EQ(json_number(summary, "threads"), 1.0);
 }
 
 // --set overrides reach the run: the resolved scene in run.json carries them.

@@ -1,7 +1,14 @@
 # Tests of the SPH core (src/sph): one file per concept, named after its header.
 set(SPH_CORE_TESTS kernel_test neighbor_grid_test lattice_test eos_test forces_test
                    integrator_test conservation_test wave_test determinism_test
-                   shifting_test)
+                   shifting_test pair_sweeps_test)
 foreach(test ${SPH_CORE_TESTS})
   sph_add_test(${test} SOURCES ${test}.cpp LIBS sph_core)
 endforeach()
+
+# The AVX2 copy of the pair sweeps exports nothing but its entry points (pair_sweeps.hpp).
+if(TARGET sph_pair_sweeps_avx2)
+  add_test(NAME PairSweeps.AvxTwoObjectExportsOnlyItsEntryPoints
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_isa_object.sh
+                   $<IF:$<CONFIG:Debug>,empty,sweeps> $<TARGET_OBJECTS:sph_pair_sweeps_avx2>)
+endif()

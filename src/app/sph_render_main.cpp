@@ -33,7 +33,7 @@
 #include "io/vtk.hpp"
 #include "scene/scene.hpp"
 #include "sph/eos.hpp"
-#include "sph/parallel.hpp"
+#include "sph/pair_sweeps.hpp"
 #include "sph/simulation.hpp"
 
 #ifdef SPH_HAVE_RENDER
@@ -508,6 +508,7 @@ int run(const Options& options) {
   summary.total_mass = fluid_mass(sim.particles());
   summary.t_end = scene.sim.time.t_end;
   summary.threads = sim.threads();
+  summary.pair_sweeps = sph::sweeps::name(sph::sweeps::best_isa());
   summary.terms = sim.active_terms();
   if (summary.terms.walls || summary.terms.gravity) {
     // METHOD.md "Energy": only the antisymmetric pair forces conserve momentum.

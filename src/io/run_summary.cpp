@@ -76,6 +76,7 @@ void write_run_summary(const std::filesystem::path& path, const RunSummary& s) {
                   : 0.0)
     << ",\n"
     << "  \"threads\": " << s.threads << ",\n"
+    << "  \"pair_sweeps\": " << json_string(s.pair_sweeps) << ",\n"
     << "  \"force_evaluations\": " << s.force_evaluations << ",\n"
     << "  \"steps_with_force_violations\": " << s.steps_with_force_violations << ",\n"
     << "  \"relative_energy_drift\": " << number(s.relative_energy_drift) << ",\n"

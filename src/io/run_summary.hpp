@@ -26,6 +26,7 @@ struct RunSummary {
   double particle_steps_per_second = 0.0;
   std::int64_t peak_resident_bytes = 0;  ///< the process's peak RSS at the end of the run
   int threads = 1;
+  std::string pair_sweeps = "baseline";  ///< the pair sweeps' instruction set (sph::sweeps)
   std::int64_t force_evaluations = 0;
   std::int64_t steps_with_force_violations = 0;
   double relative_energy_drift = 0.0;    ///< (E - E0) / |E0|, E = kinetic + internal + dissipated

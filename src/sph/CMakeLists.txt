@@ -5,6 +5,7 @@ add_library(sph_core
   particles.cpp
   diagnostics.cpp
   forces.cpp
+  pair_sweeps_baseline.cpp
   shifting.cpp
   simulation.cpp
   walls.cpp
@@ -18,4 +19,24 @@ if(SPH_OPENMP)
   target_link_libraries(sph_core PUBLIC OpenMP::OpenMP_CXX)
 else()
   target_compile_options(sph_core PRIVATE -fopenmp-simd)
+endif()
+
+# The pair sweeps again for AVX2 (pair_sweeps.hpp), chosen at run time where the CPU has it:
+# on x86-64, in optimised builds (at -O0 the header functions it calls would be emitted as
+# AVX2 copies that the linker may use for everyone; tests/check_isa_object.sh checks).
+# -ffp-contract=off in both copies: no fused multiply-add, so both give the same bits.
+set_source_files_properties(pair_sweeps_baseline.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(SPH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_library(sph_pair_sweeps_avx2 OBJECT pair_sweeps_avx2.cpp)
+  target_include_directories(sph_pair_sweeps_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(sph_pair_sweeps_avx2 PRIVATE sph_warnings)
+  target_compile_options(sph_pair_sweeps_avx2 PRIVATE -mavx2 -ffp-contract=off -fno-math-errno)
+  target_compile_definitions(sph_pair_sweeps_avx2 PRIVATE $<$<NOT:$<CONFIG:Debug>>:SPH_AVX2_SWEEPS>)
+  target_compile_definitions(sph_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:SPH_AVX2_SWEEPS>)
+  if(SPH_OPENMP)
+    target_link_libraries(sph_pair_sweeps_avx2 PRIVATE OpenMP::OpenMP_CXX)
+  else()
+    target_compile_options(sph_pair_sweeps_avx2 PRIVATE -fopenmp-simd)
+  endif()
+  target_sources(sph_core PRIVATE $<TARGET_OBJECTS:sph_pair_sweeps_avx2>)
 endif()

@@ -1,0 +1,80 @@
+#pragma once
+/// \file pair_sweeps.hpp
+/// The two pair sweeps of a force evaluation (forces.hpp), compiled twice: for baseline
+/// x86-64 and for AVX2, chosen at run time by what the CPU has.
+///
+/// Both run the pair loops on SIMD blocks of four neighbours (two SSE2 registers, or one
+/// AVX2 register) with the same operations in the same order, no fused multiply-add, and
+/// the four lanes summed as (l0 + l1) + (l2 + l3): the two give the same bits
+/// (tests/pair_sweeps_test.cpp), so a result does not depend on the CPU it ran on.
+
+#include <cstdint>
+
+#include "neighbor_grid.hpp"
+
+namespace sph::sweeps {
+
+/// (S-11) without its normalisation: sum[i] += sum_j m_j f(q_ij) over the pairs i != j
+/// within the support, each pair once (sum[] holds the self terms on entry), with m = 1
+/// for all when `uniform`.
+struct DensityPairs {
+  const NeighborGrid* grid;
+  int threads;  ///< >= 1
+  double smoothing_length;
+  const double* x;
+  const double* y;
+  const double* mass;
+  double* sum;
+  bool uniform;
+};
+
+/// The momentum equation's pair terms, each pair once (ForceEvaluator::force_sweep): adds
+/// to ax, ay (and density_rate; heating is set) the sums of the pairs, with m = 1 for all
+/// when `uniform`. The arrays are zero on entry.
+struct ForcePairs {
+  const NeighborGrid* grid;
+  int threads;  ///< >= 1
+  double smoothing_length;
+  double eta2;     ///< Pi_ij's eta^2 (S-21)
+  double alpha_c;  ///< alpha c (S-20)
+  double beta;     ///< beta (S-20)
+  const double* x;
+  const double* y;
+  const double* vx;
+  const double* vy;
+  const double* mass;
+  const double* density;
+  const double* p_over_rho2;
+  double* ax;
+  double* ay;
+  double* density_rate;  ///< continuity only
+  double* heating;       ///< viscosity only
+  bool viscosity;
+  bool continuity;
+  bool uniform;
+};
+
+/// The instruction sets the sweeps are compiled for.
+enum class Isa { baseline, avx2 };
+
+/// Whether this build has the `isa` sweeps and this CPU can run them.
+bool available(Isa isa);
+/// The fastest available: avx2 where the CPU has it.
+Isa best_isa();
+/// "baseline" or "avx2".
+const char* name(Isa isa);
+
+void density_pairs(const DensityPairs& in, Isa isa = best_isa());
+void force_pairs(const ForcePairs& in, Isa isa = best_isa());
+
+// One set per instruction set (pair_sweeps.inl); call them through the functions above.
+namespace baseline {
+void density_pairs(const DensityPairs& in);
+void force_pairs(const ForcePairs& in);
+}  // namespace baseline
+namespace avx2 {
+void density_pairs(const DensityPairs& in);
+void force_pairs(const ForcePairs& in);
+}  // namespace avx2
+
+}  // namespace sph::sweeps

@@ -1,0 +1,320 @@
+// The pair sweeps (pair_sweeps.hpp), included once per instruction set by
+// pair_sweeps_<isa>.cpp with SPH_SWEEP_ISA naming the namespace. Everything here but the
+// two entry points has internal linkage, so that no function compiled for one instruction
+// set can stand in for another's at link time (tests/check_isa_object.sh checks the
+// object files).
+
+#include <cmath>
+#include <type_traits>
+// GCC 12's AVX-512 intrinsics (reached through std::experimental::simd with -march=native)
+// trip a false -Wmaybe-uninitialized inside the compiler's own header.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <experimental/simd>
+#pragma GCC diagnostic pop
+
+#include "kernel.hpp"
+#include "pair_sweeps.hpp"
+#include "spline_pieces.hpp"
+
+#ifndef SPH_SWEEP_ISA
+#error "define SPH_SWEEP_ISA before including pair_sweeps.inl"
+#endif
+
+namespace sph::sweeps::SPH_SWEEP_ISA {
+
+namespace {
+
+/// Runs body(cell) for every cell, row by row in the grid's row groups (NeighborGrid::
+/// row_groups): the rows of one group on all threads at once (their forward stencils
+/// write disjoint rows), the groups one after another, and the cells of a row in order.
+/// So each particle's entries receive the same additions in the same order for any
+/// number of threads.
+/// body(cell, forward stencil of cell) is called for every cell; the stencil is computed
+/// at a row's ends and advanced by one cell elsewhere (NeighborGrid::stencil_advances).
+/// Each thread calls its own copy of `body`: a body that captures its pointers and
+/// constants by value then holds them in registers, rather than reloading them through
+/// references at every pair.
+template <class Body>
+void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& body) {
+  const int cells_x = grid.cells_x();
+#pragma omp parallel num_threads(threads)
+  {
+    Body local = body;
+    for (const std::vector<int>& rows : grid.row_groups()) {
+      const auto count = static_cast<std::int64_t>(rows.size());
+#pragma omp for schedule(static)
+      for (std::int64_t k = 0; k < count; ++k) {
+        const int cy = rows[static_cast<std::size_t>(k)];
+        Stencil stencil;
+        for (int cx = 0; cx < cells_x; ++cx) {
+          const auto cell = static_cast<std::uint32_t>(cy * cells_x + cx);
+          if (cx > 0 && grid.stencil_advances(cx)) {
+            stencil.advance();
+          } else {
+            stencil = grid.forward_stencil(cell);
+          }
+          local(cell, stencil);
+        }
+      }
+    }
+  }
+}
+
+/// Calls pair_loop(j0, j1, shift_x, shift_y) for the forward neighbours j of particle i
+/// in `cell` (NeighborGrid::forward_stencil): the first segment, which begins with the
+/// cell itself, from i + 1, so each pair comes once.
+template <class PairLoop>
+[[gnu::always_inline]] inline void for_each_forward_segment(const Stencil& stencil,
+                                                            const std::uint32_t* start,
+                                                            std::uint32_t i, PairLoop&& pair_loop) {
+  bool first = true;
+  for (const StencilSegment& s : stencil) {
+    const std::uint32_t j0 = first ? i + 1 : start[s.first_cell];
+    first = false;
+    pair_loop(j0, start[s.last_cell + 1], s.shift_x, s.shift_y);
+  }
+}
+
+// The pair loops run on SIMD vectors of four neighbours (std::experimental::simd,
+// libstdc++'s Parallelism TS 2: one AVX2 register, or two SSE2 registers on baseline
+// x86-64), the rest of a segment one by one; one body, written once for T = Lanes and
+// T = double.
+namespace stdx = std::experimental;
+using Lanes = stdx::simd<double, stdx::simd_abi::deduce_t<double, 4>>;
+constexpr std::uint32_t kLanes = 4;
+static_assert(Lanes::size() == kLanes);
+
+[[gnu::always_inline]] inline double sqrt_of(double a) {
+  return std::sqrt(a);
+}
+[[gnu::always_inline]] inline Lanes sqrt_of(const Lanes& a) {
+  return stdx::sqrt(a);
+}
+[[gnu::always_inline]] inline double max_of(double a, double b) {
+  return std::max(a, b);
+}
+[[gnu::always_inline]] inline Lanes max_of(const Lanes& a, const Lanes& b) {
+  return stdx::max(a, b);
+}
+[[gnu::always_inline]] inline double min_of(double a, double b) {
+  return std::min(a, b);
+}
+[[gnu::always_inline]] inline Lanes min_of(const Lanes& a, const Lanes& b) {
+  return stdx::min(a, b);
+}
+[[gnu::always_inline]] inline double sum_of(double a) {
+  return a;
+}
+/// The lanes in a fixed order, the same for every instruction set.
+[[gnu::always_inline]] inline double sum_of(const Lanes& a) {
+  return (a[0] + a[1]) + (a[2] + a[3]);
+}
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return *p;
+  } else {
+    return T(p, stdx::element_aligned);
+  }
+}
+[[gnu::always_inline]] inline void store(double* p, double v) {
+  *p = v;
+}
+[[gnu::always_inline]] inline void store(double* p, const Lanes& v) {
+  v.copy_to(p, stdx::element_aligned);
+}
+
+/// True when no lane of r2 is inside the kernel's support (r2 >= skip_r2): the whole
+/// block adds exactly zero and may be skipped. skip_r2 is (2h)^2 with a relative margin of
+/// 1e-12, so a skipped pair has q > 2 beyond rounding and the skip changes no bit of a sum.
+[[gnu::always_inline]] inline bool outside_support(double r2, double skip_r2) {
+  return r2 >= skip_r2;
+}
+[[gnu::always_inline]] inline bool outside_support(const Lanes& r2, double skip_r2) {
+  return stdx::all_of(r2 >= Lanes(skip_r2));
+}
+
+/// body(j, T{}) over [j0, j1): blocks of kLanes neighbours from j with T = Lanes, then the
+/// remaining ones with T = double.
+template <class Body>
+[[gnu::always_inline]] inline void for_each_block(std::uint32_t j0, std::uint32_t j1, Body&& body) {
+  std::uint32_t j = j0;
+  for (; j < j1 && j1 - j >= kLanes; j += kLanes)
+    body(j, Lanes{});
+  for (; j < j1; ++j)
+    body(j, 0.0);
+}
+
+/// The vector part of a pair loop's sums for T = Lanes, the scalar part for T = double.
+template <class T, class Vector, class Scalar>
+[[gnu::always_inline]] inline auto& part_of(Vector& vector_part, Scalar& scalar_part) {
+  if constexpr (std::is_same_v<T, double>) {
+    return scalar_part;
+  } else {
+    return vector_part;
+  }
+}
+
+/// The mass of j in a pair term: 1 when all are equal (kUniform; multiplied in afterwards).
+template <bool kUniform, class T>
+[[gnu::always_inline]] inline T mass_of(const double* mass) {
+  if constexpr (kUniform) {
+    return T(1.0);
+  } else {
+    return load<T>(mass);
+  }
+}
+
+/// Per-particle sums of a pair loop, one set per type (the SIMD and the scalar part).
+template <class T>
+struct PairSums {
+  T ax = T(0.0), ay = T(0.0), rate = T(0.0), heat = T(0.0);
+};
+
+/// (S-11) rho_i = sum_j m_j W_ij, each pair once: W_ij = W_ji adds m_j W to rho_i and
+/// m_i W to rho_j. Summed as sum m f(q) (the caller adds the self term and sigma/h^2).
+template <bool kUniform>
+void density_impl(const DensityPairs& in) {
+  const double h = in.smoothing_length;
+  const double inv_h = 1.0 / h;
+  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // outside_support()
+  const double* x = in.x;
+  const double* y = in.y;
+  const double* mass = in.mass;
+  double* __restrict sum = in.sum;
+  const std::uint32_t* start = in.grid->cell_start().data();
+  for_each_cell_forward(
+      *in.grid,
+      in.threads, [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
+        for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+          const double xi = x[i], yi = y[i], mi = kUniform ? 1.0 : mass[i];
+          Lanes vector_sum(0.0);
+          double scalar_sum = 0.0;
+          for_each_forward_segment(
+              stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
+                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+                  using T = decltype(lanes);
+                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+                  const T r2 = dx * dx + dy * dy;
+                  if (outside_support(r2, skip_r2)) return;
+                  const T w = spline_value(sqrt_of(r2) * inv_h);
+                  part_of<T>(vector_sum, scalar_sum) += mass_of<kUniform, T>(mass + j) * w;
+                  store(sum + j, load<T>(sum + j) + mi * w);
+                });
+              });
+          sum[i] += sum_of(vector_sum) + scalar_sum;
+        }
+      });
+}
+
+/// The pair sweep of the momentum equation, each pair once: for i < j (in the forward
+/// stencil) with g = grad_i W_ij and T = P_i + P_j (+ Pi_ij), P = (p - pb)/rho^2,
+///   a_i -= m_j T g,  a_j += m_i T g       (Monaghan 1992 eq. 3.3; grad_j W_ji = -g),
+/// which conserves momentum pair by pair, and for continuity density (S-3)
+///   d rho_i/dt += m_j v_ij . g,  d rho_j/dt += m_i v_ij . g   (v_ji . grad_j W_ji = v_ij . g).
+template <bool kViscosity, bool kContinuity, bool kUniform>
+void force_impl(const ForcePairs& in) {
+  const double h = in.smoothing_length;
+  const double inv_h = 1.0 / h;
+  // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
+  const double gradient_norm = CubicSpline::kSigma / (h * h * h);
+  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // outside_support()
+  const double eta2_h2 = in.eta2 * h * h;
+  const double alpha_c = in.alpha_c;
+  const double beta = in.beta;
+  const double *x = in.x, *y = in.y, *vx = in.vx, *vy = in.vy, *mass = in.mass;
+  const double *density = in.density, *p_over_rho2 = in.p_over_rho2;
+  double* __restrict ax = in.ax;
+  double* __restrict ay = in.ay;
+  double* __restrict density_rate = in.density_rate;
+  double* __restrict heating = in.heating;
+  const std::uint32_t* start = in.grid->cell_start().data();
+  for_each_cell_forward(
+      *in.grid,
+      in.threads, [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
+        for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+          const double xi = x[i], yi = y[i], mi = kUniform ? 1.0 : mass[i];
+          const double pi_over_rho2 = p_over_rho2[i];
+          [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
+          [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
+          [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
+          PairSums<Lanes> vector_sums;
+          PairSums<double> scalar_sums;
+          for_each_forward_segment(
+              stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
+                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
+                  using T = decltype(lanes);
+                  PairSums<T>& sums = part_of<T>(vector_sums, scalar_sums);
+                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
+                  const T r2 = dx * dx + dy * dy;
+                  if (outside_support(r2, skip_r2)) return;
+                  const T r = sqrt_of(r2);
+                  // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
+                  const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
+                  const T mj = mass_of<kUniform, T>(mass + j);
+                  T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
+                  if constexpr (kViscosity || kContinuity) {
+                    const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
+                    const T v_dot_r = dvx * dx + dvy * dy;
+                    const T v_dot_grad = f * v_dot_r;
+                    if constexpr (kViscosity) {
+                      // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
+                      // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
+                      const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
+                      const T viscous =
+                          (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + load<T>(density + j)));
+                      term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
+                      sums.heat += mj * viscous * v_dot_grad;
+                    }
+                    if constexpr (kContinuity) {
+                      sums.rate += mj * v_dot_grad;  // (S-3)
+                      store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
+                    }
+                  }
+                  const T tgx = term * f * dx, tgy = term * f * dy;
+                  sums.ax -= mj * tgx;
+                  sums.ay -= mj * tgy;
+                  store(ax + j, load<T>(ax + j) + mi * tgx);
+                  store(ay + j, load<T>(ay + j) + mi * tgy);
+                });
+              });
+          ax[i] += sum_of(vector_sums.ax) + scalar_sums.ax;
+          ay[i] += sum_of(vector_sums.ay) + scalar_sums.ay;
+          if constexpr (kContinuity) density_rate[i] += sum_of(vector_sums.rate) + scalar_sums.rate;
+          // Each pair once: sum_i m_i sum_(j forward) m_j Pi_ij v_ij . g is the whole
+          // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
+          [[maybe_unused]] const double sum_heat = sum_of(vector_sums.heat) + scalar_sums.heat;
+          if constexpr (kViscosity) heating[i] = mi * sum_heat;
+        }
+      });
+}
+
+/// f(std::integral_constant<bool, flag>) for the run-time `flag`.
+template <class F>
+void with_flag(bool flag, F&& f) {
+  if (flag) {
+    f(std::true_type{});
+  } else {
+    f(std::false_type{});
+  }
+}
+
+}  // namespace
+
+void density_pairs(const DensityPairs& in) {
+  with_flag(in.uniform, [&](auto uniform) { density_impl<decltype(uniform)::value>(in); });
+}
+
+void force_pairs(const ForcePairs& in) {
+  with_flag(in.viscosity, [&](auto viscous) {
+    with_flag(in.continuity, [&](auto continuous) {
+      with_flag(in.uniform, [&](auto uniform) {
+        force_impl<decltype(viscous)::value, decltype(continuous)::value, decltype(uniform)::value>(
+            in);
+      });
+    });
+  });
+}
+
+}  // namespace sph::sweeps::SPH_SWEEP_ISA

@@ -1,0 +1,135 @@
+// The pair sweeps' two copies (pair_sweeps.hpp), baseline x86-64 and AVX2, give the same
+// bits: the same operations in the same order on blocks of four neighbours, lanes summed
+// in a fixed order, no fused multiply-add. So a result does not depend on the CPU.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core_fixtures.hpp"
+#include "sph/neighbor_grid.hpp"
+#include "sph/pair_sweeps.hpp"
+
+namespace sph {
+namespace {
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+/// A jittered hex lattice with a compressing flow (so that Pi_ij acts), sorted into the
+/// order of `grid`, with densities and p/rho^2 that vary from particle to particle.
+struct Inputs {
+  testing::State s;
+  NeighborGrid grid;
+  std::vector<double> p_over_rho2;
+  explicit Inputs(bool equal_masses)
+      : s(testing::lattice_state(1.0, 0.8, 0.025, testing::several_modes, 0.2, Lattice::hex, 1.4)),
+        grid(s.params.domain, 2.0 * s.params.smoothing_length) {
+    Particles& p = s.particles;
+    grid.build(p.x.data(), p.y.data(), p.size());
+    p.permute(grid.sorted());
+    grid.build(p.x.data(), p.y.data(), p.size());
+    p_over_rho2.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const auto k = static_cast<double>(i);
+      if (!equal_masses) p.mass[i] *= 1.0 + 0.3 * std::sin(7.0 * k);
+      p.density[i] = 1.0 + 0.01 * std::cos(3.0 * k);
+      p_over_rho2[i] = 100.0 * (1.0 + 0.02 * std::sin(5.0 * k));
+    }
+  }
+};
+
+std::vector<double> density_sums(const Inputs& in, bool uniform, int threads, sweeps::Isa isa) {
+  const Particles& p = in.s.particles;
+  std::vector<double> sum(p.size(), 1.0);
+  sweeps::density_pairs({&in.grid, threads, in.s.params.smoothing_length, p.x.data(), p.y.data(),
+                         p.mass.data(), sum.data(), uniform},
+                        isa);
+  return sum;
+}
+
+struct ForceSums {
+  std::vector<double> ax, ay, rate, heat;
+};
+ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uniform, int threads,
+                     sweeps::Isa isa) {
+  const Particles& p = in.s.particles;
+  const std::size_t n = p.size();
+  ForceSums out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
+                std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
+  sweeps::force_pairs({&in.grid,
+                       threads,
+                       in.s.params.smoothing_length,
+                       0.01,
+                       0.5 * 10.0,
+                       1.0,
+                       p.x.data(),
+                       p.y.data(),
+                       p.vx.data(),
+                       p.vy.data(),
+                       p.mass.data(),
+                       p.density.data(),
+                       in.p_over_rho2.data(),
+                       out.ax.data(),
+                       out.ay.data(),
+                       out.rate.data(),
+                       out.heat.data(),
+                       viscosity,
+                       continuity,
+                       uniform},
+                      isa);
+  return out;
+}
+
+TEST(PairSweeps, BaselineIsAlwaysAvailableAndTheBestIsUsedByDefault) {
+  EXPECT_TRUE(sweeps::available(sweeps::Isa::baseline));
+  EXPECT_TRUE(sweeps::available(sweeps::best_isa()));
+  if (sweeps::available(sweeps::Isa::avx2)) {
+    EXPECT_EQ(sweeps::best_isa(), sweeps::Isa::avx2);
+  }
+}
+
+// Every variant of both sweeps (equal and unequal masses; with and without viscosity and
+// continuity density), on 1 and 2 threads: the AVX2 copy's sums equal the baseline's bit
+// for bit, and are not all zero (the sweep ran). ~1700 particles.
+TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
+  if (!sweeps::available(sweeps::Isa::avx2)) {
+    GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
+  }
+  using sweeps::Isa;
+  for (const bool equal : {true, false}) {
+    const Inputs in(equal);
+    for (const int threads : {1, 2}) {
+      const std::vector<double> base = density_sums(in, equal, threads, Isa::baseline);
+      EXPECT_TRUE(same_bits(base, density_sums(in, equal, threads, Isa::avx2)));
+      EXPECT_GT(base[0], 1.0);  // 1 on entry, plus the neighbours' m f(q) > 0
+      for (const bool viscosity : {false, true}) {
+        for (const bool continuity : {false, true}) {
+          const ForceSums a = force_sums(in, viscosity, continuity, equal, threads, Isa::baseline);
+          const ForceSums b = force_sums(in, viscosity, continuity, equal, threads, Isa::avx2);
+          SCOPED_TRACE(::testing::Message()
+                       << "equal masses " << equal << ", viscosity " << viscosity << ", continuity "
+                       << continuity << ", threads " << threads);
+          EXPECT_TRUE(same_bits(a.ax, b.ax));
+          EXPECT_TRUE(same_bits(a.ay, b.ay));
+          EXPECT_TRUE(same_bits(a.rate, b.rate));
+          EXPECT_TRUE(same_bits(a.heat, b.heat));
+          EXPECT_NE(a.ax[0], 0.0);
+          if (continuity) {
+            EXPECT_NE(a.rate[0], 0.0);
+          }
+          double heat = 0.0;
+          for (const double v : a.heat)
+            heat += v;
+          if (viscosity) {
+            EXPECT_GT(heat, 0.0);  // the compressing flow heats
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sph
