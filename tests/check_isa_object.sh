@@ -7,7 +7,8 @@
 set -euo pipefail
 expect=$1
 shift
-defined=$(nm -C --defined-only "$@" | grep -v ': *$' | awk 'NF >= 3 && $2 !~ /^[a-z]$/ || $2 ~ /^[uvw]$/')
+# Symbols with external linkage: upper-case types, and u, v, w (unique and weak ones).
+defined=$(nm -C --defined-only "$@" | awk 'NF >= 3 && ($2 ~ /^[A-Z]$/ || $2 ~ /^[uvw]$/)')
 # DW.ref.__gxx_personality_v0: the exception personality's address, the same in every file.
 foreign=$(grep -v -e ' sph::sweeps::avx2::' -e ' DW\.ref\.__gxx_personality_v0$' <<<"$defined" || true)
 if [[ -n $foreign ]]; then
@@ -25,4 +26,4 @@ if [[ $expect == empty && -n $defined ]]; then
   echo "check_isa_object: expected no symbols in $* (no AVX2 copy in this configuration)" >&2
   exit 1
 fi
-echo "check_isa_object: $expect: ok ($(wc -l <<<"$defined") exported)"
+echo "check_isa_object: $expect: ok (${entries} entry points)"
