@@ -37,7 +37,7 @@ FIELDS = [
     "nominal_particles", "particles", "threads", "steps", "repeats",
     "best_particle_steps_per_second", "median_particle_steps_per_second",
     "best_ns_per_particle_step", "median_ns_per_particle_step",
-    "peak_resident_bytes", "peak_bytes_per_particle", "wall_seconds_best",
+    "peak_resident_bytes", "peak_bytes_per_particle", "wall_seconds_best", "pair_sweeps",
 ]
 
 
@@ -71,6 +71,9 @@ def run_case(render, scene, nominal, threads, steps, work_dir):
         summary = json.load(f)
     if summary.get("status") != "completed" or summary.get("steps") != steps:
         sys.exit("end_to_end: run did not complete %d steps: %s" % (steps, summary.get("status")))
+    if summary.get("threads") != threads:
+        sys.exit("end_to_end: asked for %d threads, the run used %s (at most one per 1024 "
+                 "particles)" % (threads, summary.get("threads")))
     return summary, cmd
 
 
@@ -133,6 +136,7 @@ def main():
             "peak_resident_bytes": peak,
             "peak_bytes_per_particle": "%.6g" % (peak / particles),
             "wall_seconds_best": "%.6g" % min(walls),
+            "pair_sweeps": runs[0].get("pair_sweeps", "unknown"),
         })
         print("%10d %8d %7d %6d %14.3f %14.3f %12.1f %10.0f" %
               (nominal, particles, threads, steps, best / 1e6, median / 1e6, 1e9 / best,

@@ -193,8 +193,10 @@ def main():
       "(the notes at the end live in `docs/performance/notes.md`)." %
       (args.command, time.strftime("%Y-%m-%d %H:%M", time.gmtime()), commit()))
     w("")
-    w("Machine: %s. Portable release build (`scripts/build.sh`: -O3, baseline x86-64, 2 SIMD "
-      "lanes)." % machine())
+    isa = sorted({r.get("pair_sweeps") or "unknown" for r in rows})
+    w("Machine: %s. Portable release build (`scripts/build.sh`: -O3, baseline x86-64, with the "
+      "pair sweeps' AVX2 copy picked at run time where the CPU has it; these runs used: %s)." %
+      (machine(), ", ".join(isa)))
     w("")
     for c in comments:
         w("- %s" % c.replace("|", "\\|"))
