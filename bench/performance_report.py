@@ -130,8 +130,9 @@ def main():
                 label="%d thread%s, median" % (t, "s" if t > 1 else ""))
     for rate, name in ((LAMMPS_1T, "LAMMPS SPH, 1 core"), (LAMMPS_2T, "LAMMPS SPH, 2 cores")):
         ax.axhline(1e9 / rate, ls=":", color="grey")
-        ax.text(min(r["particles"] for r in rows), 1e9 / rate,
-                " " + name + " (issue 5, 160k)", va="bottom", fontsize=7, color="grey")
+        # At the right end, above the line: the curves fall with N, so they are lowest there.
+        ax.text(max(r["particles"] for r in rows), 1e9 / rate,
+                name + " (issue 5, 160k) ", ha="right", va="bottom", fontsize=7, color="grey")
     ax.set_ylim(bottom=0)
     finish(fig, ax, "ns per particle-step (lower is better)",
            "sph-render end to end, default scene, rendering off",
