@@ -125,7 +125,14 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t k = 0; k < n; ++k)
     sum[k] = uniform ? 1.0 : mass[k];
-  sweeps::density_pairs({&grid, threads, h, x, y, mass, sum, uniform});
+  sweeps::density_pairs({.grid = &grid,
+                         .threads = threads,
+                         .smoothing_length = h,
+                         .x = x,
+                         .y = y,
+                         .mass = mass,
+                         .sum = sum,
+                         .uniform = uniform});
   // sum[k] is sum_j m_j f(q_ij), or sum_j f(q_ij) when the masses are all common_mass.
   const double sum_mass = common_mass > 0.0 ? common_mass : 1.0;
 
@@ -177,26 +184,26 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
     if (continuity) density_rate[k] = 0.0;
     if (viscosity) heating[k] = 0.0;
   }
-  sweeps::force_pairs({&grid,
-                       threads,
-                       model_.kernel.smoothing_length(),
-                       model_.viscosity.eta2,
-                       model_.viscosity.alpha * model_.sound_speed,
-                       model_.viscosity.beta,
-                       p.x.data(),
-                       p.y.data(),
-                       p.vx.data(),
-                       p.vy.data(),
-                       p.mass.data(),
-                       p.density.data(),
-                       pressure_over_rho2_.data(),
-                       ax,
-                       ay,
-                       density_rate,
-                       heating,
-                       viscosity,
-                       continuity,
-                       uniform});
+  sweeps::force_pairs({.grid = &grid,
+                       .threads = threads,
+                       .smoothing_length = model_.kernel.smoothing_length(),
+                       .eta2 = model_.viscosity.eta2,
+                       .alpha_c = model_.viscosity.alpha * model_.sound_speed,
+                       .beta = model_.viscosity.beta,
+                       .x = p.x.data(),
+                       .y = p.y.data(),
+                       .vx = p.vx.data(),
+                       .vy = p.vy.data(),
+                       .mass = p.mass.data(),
+                       .density = p.density.data(),
+                       .p_over_rho2 = pressure_over_rho2_.data(),
+                       .ax = ax,
+                       .ay = ay,
+                       .density_rate = density_rate,
+                       .heating = heating,
+                       .viscosity = viscosity,
+                       .continuity = continuity,
+                       .uniform = uniform});
   if (uniform) {
     // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
     const double m = common_mass, m2 = common_mass * common_mass;
