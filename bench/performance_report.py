@@ -261,7 +261,9 @@ def main():
                 fastest[key] = p
         for p in fastest.values():
             name = p["name"].split("/")
-            part = name[0].replace("BM_", "")
+            # A captured label (the pair sweeps' instruction set) joins the part's name.
+            labels = [x for x in name[1:] if ":" not in x and x != "real_time"]
+            part = " ".join([name[0].replace("BM_", "")] + labels)
             t = next((x.split(":")[1] for x in name if x.startswith("threads:")), "?")
             items = float(p["items_per_second"])
             count = p.get("particles") or next(

@@ -1,5 +1,6 @@
 // Google Benchmark of the SPH core's parts on the default scene (taylor_green.toml) at
-// several particle counts: neighbour grid build, density pass, force pass, one whole step.
+// several particle counts: neighbour grid build, density pass, force pass, one whole step;
+// and the two pair sweeps alone in each instruction set's copy (pair_sweeps.hpp).
 //   sph_bench --benchmark_out=sph_bench.csv --benchmark_out_format=csv
 // Counters: items_per_second (particle-steps, or particle-passes, per second) and particles
 // (the lattice's actual count). Peak memory is measured by bench/end_to_end.py, one process
@@ -9,6 +10,7 @@
 #include "bench_scenes.hpp"
 #include "sph/forces.hpp"
 #include "sph/neighbor_grid.hpp"
+#include "sph/pair_sweeps.hpp"
 
 namespace {
 
@@ -88,6 +90,69 @@ void BM_Step(benchmark::State& state) {
   report(state, sim.particles().size());
 }
 
+/// The pair sweeps alone (no initialisation or normalisation passes) in the `isa` copy.
+void BM_DensityPairs(benchmark::State& state, sph::sweeps::Isa isa) {
+  if (!sph::sweeps::available(isa)) {
+    state.SkipWithError("instruction set not available here");
+    return;
+  }
+  const int threads = static_cast<int>(state.range(1));
+  Fixture f(state.range(0), threads);
+  std::vector<double> sum(f.particles.size(), 1.0);
+  for (auto _ : state) {
+    sph::sweeps::density_pairs({.grid = &f.grid,
+                                .threads = threads,
+                                .smoothing_length = f.model.kernel.smoothing_length(),
+                                .x = f.particles.x.data(),
+                                .y = f.particles.y.data(),
+                                .mass = f.particles.mass.data(),
+                                .sum = sum.data(),
+                                .uniform = true},
+                               isa);
+    benchmark::ClobberMemory();
+  }
+  report(state, f.particles.size());
+}
+
+void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
+  if (!sph::sweeps::available(isa)) {
+    state.SkipWithError("instruction set not available here");
+    return;
+  }
+  const int threads = static_cast<int>(state.range(1));
+  Fixture f(state.range(0), threads);
+  sph::Particles& p = f.particles;
+  std::vector<double> p_over_rho2(p.size());
+  const double pb = f.model.eos.background_pressure();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  for (auto _ : state) {
+    sph::sweeps::force_pairs({.grid = &f.grid,
+                              .threads = threads,
+                              .smoothing_length = f.model.kernel.smoothing_length(),
+                              .eta2 = 0.0,
+                              .alpha_c = 0.0,
+                              .beta = 0.0,
+                              .x = p.x.data(),
+                              .y = p.y.data(),
+                              .vx = p.vx.data(),
+                              .vy = p.vy.data(),
+                              .mass = p.mass.data(),
+                              .density = p.density.data(),
+                              .p_over_rho2 = p_over_rho2.data(),
+                              .ax = p.ax.data(),
+                              .ay = p.ay.data(),
+                              .density_rate = nullptr,
+                              .heating = nullptr,
+                              .viscosity = false,
+                              .continuity = false,
+                              .uniform = true},
+                             isa);
+    benchmark::ClobberMemory();
+  }
+  report(state, f.particles.size());
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (const long n : {10000L, 40000L, 160000L, 640000L, 1000000L}) {
     for (const long threads : {1L, 2L})
@@ -100,6 +165,16 @@ BENCHMARK(BM_NeighborBuild)->Apply(sizes);
 BENCHMARK(BM_DensityPass)->Apply(sizes);
 BENCHMARK(BM_ForcePass)->Apply(sizes);
 BENCHMARK(BM_Step)->Apply(sizes);
+
+void pair_sizes(benchmark::internal::Benchmark* b) {
+  for (const long threads : {1L, 2L})
+    b->Args({160000L, threads});
+  b->ArgNames({"particles", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK_CAPTURE(BM_DensityPairs, baseline, sph::sweeps::Isa::baseline)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_DensityPairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ForcePairs, baseline, sph::sweeps::Isa::baseline)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ForcePairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
 
 }  // namespace
 
