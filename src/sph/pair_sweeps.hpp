@@ -3,9 +3,9 @@
 /// The two pair sweeps of a force evaluation (forces.hpp), compiled twice: for baseline
 /// x86-64 and for AVX2, chosen at run time by what the CPU has.
 ///
-/// Both run the pair loops on SIMD blocks of four neighbours (two SSE2 registers, or one
-/// AVX2 register) with the same operations in the same order, no fused multiply-add, and
-/// the four lanes summed as (l0 + l1) + (l2 + l3): the two give the same bits
+/// Both run the pair loops on blocks of four neighbours (two SSE2 registers, or one AVX2
+/// register) with the same operations on each lane in the same order, no fused
+/// multiply-add, and the four lanes summed as (l0 + l1) + (l2 + l3): the two give the same bits
 /// (tests/pair_sweeps_test.cpp), so a result does not depend on the CPU it ran on.
 
 #include <cstdint>

@@ -4,6 +4,7 @@
 // set can stand in for another's at link time (tests/check_isa_object.sh checks the
 // object files).
 
+#include <array>
 #include <cmath>
 #include <type_traits>
 // GCC 12's AVX-512 intrinsics (reached through std::experimental::simd with -march=native)
@@ -76,39 +77,47 @@ template <class PairLoop>
   }
 }
 
-// The pair loops run on SIMD vectors of four neighbours (std::experimental::simd,
-// libstdc++'s Parallelism TS 2: one AVX2 register, or two SSE2 registers on baseline
-// x86-64), the rest of a segment one by one; one body, written once for T = Lanes and
-// T = double.
+// The pair loops run on blocks of four neighbours (std::experimental::simd, libstdc++'s
+// Parallelism TS 2): one AVX2 register of four lanes, or on baseline x86-64 two SSE2
+// registers of two, the low pair's terms computed before the high pair's (a block as one
+// value of two registers each needed twice the registers and ran 25 % slower). Either way
+// lane k of a particle's sums adds the same terms in the same order, and the lanes are
+// summed as (l0 + l1) + (l2 + l3) at the end: the same bits. The rest of a segment goes one
+// neighbour at a time; one body, written once for T = Vector and T = double.
 namespace stdx = std::experimental;
-using Lanes = stdx::simd<double, stdx::simd_abi::deduce_t<double, 4>>;
-constexpr std::uint32_t kLanes = 4;
-static_assert(Lanes::size() == kLanes);
+constexpr std::uint32_t kBlock = 4;
+#ifdef __AVX2__
+using Vector = stdx::simd<double, stdx::simd_abi::deduce_t<double, 4>>;
+#else
+using Vector = stdx::simd<double, stdx::simd_abi::deduce_t<double, 2>>;
+#endif
+constexpr std::uint32_t kWidth = static_cast<std::uint32_t>(Vector::size());
+constexpr std::uint32_t kParts = kBlock / kWidth;  // registers per block: 1 or 2
+static_assert(kWidth * kParts == kBlock);
+
+/// The register of a block (0 .. kParts - 1) a vector body call works on.
+template <std::uint32_t kPart>
+struct Part {
+  static constexpr std::uint32_t index = kPart;
+};
 
 [[gnu::always_inline]] inline double sqrt_of(double a) {
   return std::sqrt(a);
 }
-[[gnu::always_inline]] inline Lanes sqrt_of(const Lanes& a) {
+[[gnu::always_inline]] inline Vector sqrt_of(const Vector& a) {
   return stdx::sqrt(a);
 }
 [[gnu::always_inline]] inline double max_of(double a, double b) {
   return std::max(a, b);
 }
-[[gnu::always_inline]] inline Lanes max_of(const Lanes& a, const Lanes& b) {
+[[gnu::always_inline]] inline Vector max_of(const Vector& a, const Vector& b) {
   return stdx::max(a, b);
 }
 [[gnu::always_inline]] inline double min_of(double a, double b) {
   return std::min(a, b);
 }
-[[gnu::always_inline]] inline Lanes min_of(const Lanes& a, const Lanes& b) {
+[[gnu::always_inline]] inline Vector min_of(const Vector& a, const Vector& b) {
   return stdx::min(a, b);
-}
-[[gnu::always_inline]] inline double sum_of(double a) {
-  return a;
-}
-/// The lanes in a fixed order, the same for every instruction set.
-[[gnu::always_inline]] inline double sum_of(const Lanes& a) {
-  return (a[0] + a[1]) + (a[2] + a[3]);
 }
 template <class T>
 [[gnu::always_inline]] inline T load(const double* p) {
@@ -121,38 +130,64 @@ template <class T>
 [[gnu::always_inline]] inline void store(double* p, double v) {
   *p = v;
 }
-[[gnu::always_inline]] inline void store(double* p, const Lanes& v) {
+[[gnu::always_inline]] inline void store(double* p, const Vector& v) {
   v.copy_to(p, stdx::element_aligned);
 }
 
-/// True when no lane of r2 is inside the kernel's support (r2 >= skip_r2): the whole
-/// block adds exactly zero and may be skipped. skip_r2 is (2h)^2 with a relative margin of
-/// 1e-12, so a skipped pair has q > 2 beyond rounding and the skip changes no bit of a sum.
-[[gnu::always_inline]] inline bool outside_support(double r2, double skip_r2) {
-  return r2 >= skip_r2;
-}
-[[gnu::always_inline]] inline bool outside_support(const Lanes& r2, double skip_r2) {
-  return stdx::all_of(r2 >= Lanes(skip_r2));
+/// The four lanes of a block's sums (one value per register) in a fixed order, the same for
+/// every instruction set: (l0 + l1) + (l2 + l3).
+template <class Sums, class Member>
+[[gnu::always_inline]] inline double sum_of(const std::array<Sums, kParts>& parts, Member member) {
+  if constexpr (kParts == 1) {
+    const Vector& v = parts[0].*member;
+    return (v[0] + v[1]) + (v[2] + v[3]);
+  } else {
+    const Vector &low = parts[0].*member, &high = parts[1].*member;
+    return (low[0] + low[1]) + (high[0] + high[1]);
+  }
 }
 
-/// body(j, T{}) over [j0, j1): blocks of kLanes neighbours from j with T = Lanes, then the
-/// remaining ones with T = double.
+/// body(j, part, dx, dy, r2) for the neighbours j in [j0, j1) inside the kernel's support,
+/// with the separation (dx, dy) = (x_i - x_j) - shift and r2 = |.|^2: blocks of four from
+/// j as kParts calls with T = Vector (part = Part<k>, from j + k kWidth), then the remaining
+/// neighbours one by one with T = double (part = 0.0). A block whose four r2 are all
+/// >= skip_r2 is skipped; skip_r2 is (2h)^2 with a relative margin of 1e-12, so a skipped
+/// pair has q > 2 beyond rounding, adds exactly zero, and the skip changes no bit of a sum.
 template <class Body>
-[[gnu::always_inline]] inline void for_each_block(std::uint32_t j0, std::uint32_t j1, Body&& body) {
+[[gnu::always_inline]] inline void for_each_block(std::uint32_t j0, std::uint32_t j1,
+                                                  const double* x, const double* y, double xi,
+                                                  double yi, double sx, double sy, double skip_r2,
+                                                  Body&& body) {
   std::uint32_t j = j0;
-  for (; j < j1 && j1 - j >= kLanes; j += kLanes)
-    body(j, Lanes{});
-  for (; j < j1; ++j)
-    body(j, 0.0);
+  for (; j < j1 && j1 - j >= kBlock; j += kBlock) {
+    std::array<Vector, kParts> dx, dy, r2;
+    bool outside = true;
+    for (std::uint32_t k = 0; k < kParts; ++k) {
+      dx[k] = (xi - load<Vector>(x + j + k * kWidth)) - sx;
+      dy[k] = (yi - load<Vector>(y + j + k * kWidth)) - sy;
+      r2[k] = dx[k] * dx[k] + dy[k] * dy[k];
+      outside = outside & stdx::all_of(r2[k] >= Vector(skip_r2));
+    }
+    if (outside) continue;
+    body(j, Part<0>{}, dx[0], dy[0], r2[0]);
+    if constexpr (kParts == 2) body(j + kWidth, Part<1>{}, dx[1], dy[1], r2[1]);
+  }
+  for (; j < j1; ++j) {
+    const double dx = (xi - x[j]) - sx, dy = (yi - y[j]) - sy;
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= skip_r2) continue;
+    body(j, 0.0, dx, dy, r2);
+  }
 }
 
-/// The vector part of a pair loop's sums for T = Lanes, the scalar part for T = double.
-template <class T, class Vector, class Scalar>
-[[gnu::always_inline]] inline auto& part_of(Vector& vector_part, Scalar& scalar_part) {
-  if constexpr (std::is_same_v<T, double>) {
+/// The sums a body call adds to: the register's set for a vector call, the scalar set
+/// for a scalar one.
+template <class PartTag, class Vectors, class Scalar>
+[[gnu::always_inline]] inline auto& part_of(PartTag, Vectors& vector_parts, Scalar& scalar_part) {
+  if constexpr (std::is_same_v<PartTag, double>) {
     return scalar_part;
   } else {
-    return vector_part;
+    return vector_parts[PartTag::index];
   }
 }
 
@@ -166,7 +201,12 @@ template <bool kUniform, class T>
   }
 }
 
-/// Per-particle sums of a pair loop, one set per type (the SIMD and the scalar part).
+/// Per-particle sums of the pair loops, one set per register of a block and one for the
+/// scalar rest: the density sweep's, and the force sweep's.
+template <class T>
+struct Sum {
+  T value = T(0.0);
+};
 template <class T>
 struct PairSums {
   T ax = T(0.0), ay = T(0.0), rate = T(0.0), heat = T(0.0);
@@ -178,7 +218,7 @@ template <bool kUniform>
 void density_impl(const DensityPairs& in) {
   const double h = in.smoothing_length;
   const double inv_h = 1.0 / h;
-  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // outside_support()
+  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // for_each_block()
   const double* x = in.x;
   const double* y = in.y;
   const double* mass = in.mass;
@@ -189,21 +229,20 @@ void density_impl(const DensityPairs& in) {
       in.threads, [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
         for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
           const double xi = x[i], yi = y[i], mi = kUniform ? 1.0 : mass[i];
-          Lanes vector_sum(0.0);
-          double scalar_sum = 0.0;
+          std::array<Sum<Vector>, kParts> vector_sums{};
+          Sum<double> scalar_sum;
           for_each_forward_segment(
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
-                  using T = decltype(lanes);
-                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
-                  const T r2 = dx * dx + dy * dy;
-                  if (outside_support(r2, skip_r2)) return;
-                  const T w = spline_value(sqrt_of(r2) * inv_h);
-                  part_of<T>(vector_sum, scalar_sum) += mass_of<kUniform, T>(mass + j) * w;
-                  store(sum + j, load<T>(sum + j) + mi * w);
-                });
+                for_each_block(j0, j1, x, y, xi, yi, sx, sy, skip_r2,
+                               [&](std::uint32_t j, auto part, auto, auto, auto r2) {
+                                 using T = decltype(r2);
+                                 const T w = spline_value(sqrt_of(r2) * inv_h);
+                                 part_of(part, vector_sums, scalar_sum).value +=
+                                     mass_of<kUniform, T>(mass + j) * w;
+                                 store(sum + j, load<T>(sum + j) + mi * w);
+                               });
               });
-          sum[i] += sum_of(vector_sum) + scalar_sum;
+          sum[i] += sum_of(vector_sums, &Sum<Vector>::value) + scalar_sum.value;
         }
       });
 }
@@ -219,7 +258,7 @@ void force_impl(const ForcePairs& in) {
   const double inv_h = 1.0 / h;
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
   const double gradient_norm = CubicSpline::kSigma / (h * h * h);
-  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // outside_support()
+  const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // for_each_block()
   const double eta2_h2 = in.eta2 * h * h;
   const double alpha_c = in.alpha_c;
   const double beta = in.beta;
@@ -239,52 +278,56 @@ void force_impl(const ForcePairs& in) {
           [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
           [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
           [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
-          PairSums<Lanes> vector_sums;
+          std::array<PairSums<Vector>, kParts> vector_sums{};
           PairSums<double> scalar_sums;
           for_each_forward_segment(
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(j0, j1, [&](std::uint32_t j, auto lanes) {
-                  using T = decltype(lanes);
-                  PairSums<T>& sums = part_of<T>(vector_sums, scalar_sums);
-                  const T dx = (xi - load<T>(x + j)) - sx, dy = (yi - load<T>(y + j)) - sy;
-                  const T r2 = dx * dx + dy * dy;
-                  if (outside_support(r2, skip_r2)) return;
-                  const T r = sqrt_of(r2);
-                  // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
-                  const T f = gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
-                  const T mj = mass_of<kUniform, T>(mass + j);
-                  T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
-                  if constexpr (kViscosity || kContinuity) {
-                    const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
-                    const T v_dot_r = dvx * dx + dvy * dy;
-                    const T v_dot_grad = f * v_dot_r;
-                    if constexpr (kViscosity) {
-                      // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
-                      // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
-                      const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
-                      const T viscous =
-                          (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + load<T>(density + j)));
-                      term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
-                      sums.heat += mj * viscous * v_dot_grad;
-                    }
-                    if constexpr (kContinuity) {
-                      sums.rate += mj * v_dot_grad;  // (S-3)
-                      store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
-                    }
-                  }
-                  const T tgx = term * f * dx, tgy = term * f * dy;
-                  sums.ax -= mj * tgx;
-                  sums.ay -= mj * tgy;
-                  store(ax + j, load<T>(ax + j) + mi * tgx);
-                  store(ay + j, load<T>(ay + j) + mi * tgy);
-                });
+                for_each_block(
+                    j0, j1, x, y, xi, yi, sx, sy, skip_r2,
+                    [&](std::uint32_t j, auto part, auto dx, auto dy, auto r2) {
+                      using T = decltype(r2);
+                      auto& sums = part_of(part, vector_sums, scalar_sums);
+                      const T r = sqrt_of(r2);
+                      // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
+                      const T f =
+                          gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
+                      const T mj = mass_of<kUniform, T>(mass + j);
+                      T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
+                      if constexpr (kViscosity || kContinuity) {
+                        const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
+                        const T v_dot_r = dvx * dx + dvy * dy;
+                        const T v_dot_grad = f * v_dot_r;
+                        if constexpr (kViscosity) {
+                          // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
+                          // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
+                          const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
+                          const T viscous = (-alpha_c * mu + beta * mu * mu) /
+                                            (0.5 * (rhoi + load<T>(density + j)));
+                          term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
+                          sums.heat += mj * viscous * v_dot_grad;
+                        }
+                        if constexpr (kContinuity) {
+                          sums.rate += mj * v_dot_grad;  // (S-3)
+                          store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
+                        }
+                      }
+                      const T tgx = term * f * dx, tgy = term * f * dy;
+                      sums.ax -= mj * tgx;
+                      sums.ay -= mj * tgy;
+                      store(ax + j, load<T>(ax + j) + mi * tgx);
+                      store(ay + j, load<T>(ay + j) + mi * tgy);
+                    });
               });
-          ax[i] += sum_of(vector_sums.ax) + scalar_sums.ax;
-          ay[i] += sum_of(vector_sums.ay) + scalar_sums.ay;
-          if constexpr (kContinuity) density_rate[i] += sum_of(vector_sums.rate) + scalar_sums.rate;
+          using Sums = PairSums<Vector>;
+          ax[i] += sum_of(vector_sums, &Sums::ax) + scalar_sums.ax;
+          ay[i] += sum_of(vector_sums, &Sums::ay) + scalar_sums.ay;
+          if constexpr (kContinuity) {
+            density_rate[i] += sum_of(vector_sums, &Sums::rate) + scalar_sums.rate;
+          }
           // Each pair once: sum_i m_i sum_(j forward) m_j Pi_ij v_ij . g is the whole
           // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
-          [[maybe_unused]] const double sum_heat = sum_of(vector_sums.heat) + scalar_sums.heat;
+          [[maybe_unused]] const double sum_heat =
+              sum_of(vector_sums, &Sums::heat) + scalar_sums.heat;
           if constexpr (kViscosity) heating[i] = mi * sum_heat;
         }
       });
