@@ -90,12 +90,16 @@ void BM_Step(benchmark::State& state) {
   report(state, sim.particles().size());
 }
 
+/// False (and the benchmark skipped) where this build or CPU lacks the `isa` copy.
+bool runs_here(benchmark::State& state, sph::sweeps::Isa isa) {
+  if (sph::sweeps::available(isa)) return true;
+  state.SkipWithError("instruction set not available here");
+  return false;
+}
+
 /// The pair sweeps alone (no initialisation or normalisation passes) in the `isa` copy.
 void BM_DensityPairs(benchmark::State& state, sph::sweeps::Isa isa) {
-  if (!sph::sweeps::available(isa)) {
-    state.SkipWithError("instruction set not available here");
-    return;
-  }
+  if (!runs_here(state, isa)) return;
   const int threads = static_cast<int>(state.range(1));
   Fixture f(state.range(0), threads);
   std::vector<double> sum(f.particles.size(), 1.0);
@@ -115,10 +119,7 @@ void BM_DensityPairs(benchmark::State& state, sph::sweeps::Isa isa) {
 }
 
 void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
-  if (!sph::sweeps::available(isa)) {
-    state.SkipWithError("instruction set not available here");
-    return;
-  }
+  if (!runs_here(state, isa)) return;
   const int threads = static_cast<int>(state.range(1));
   Fixture f(state.range(0), threads);
   sph::Particles& p = f.particles;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "cli_helpers.hpp"
 
@@ -120,11 +121,23 @@ TEST(Cli, RunSummaryReportsSpeedAndPeakMemory) {
   EXPECT_GE(peak, 85.0 * particles);
   EXPECT_LE(peak, 256.0 * (1 << 20) + 384.0 * particles);
   EXPECT_NEAR(per_particle * particles, peak, 1e-6 * peak);
-  // The sweeps' instruction set, and the thread count used (ctest sets OMP_NUM_THREADS=1).
+  // The sweeps' instruction set.
   const bool isa = summary.find("\"pair_sweeps\": \"avx2\"") != std::string::npos ||
                    summary.find("\"pair_sweeps\": \"baseline\"") != std::string::npos;
   EXPECT_TRUE(isa) << summary;
-  EXPECT_EQ(json_number(summary, "threads"), 1.0);
+}
+
+// run.json's threads is the count the run used: --threads 2 gives 2 threads to 11,600
+// particles and 1 to 460 (at most one thread per 1024 particles, SimulationParams).
+TEST(Cli, RunSummaryReportsTheThreadsUsed) {
+  for (const auto& [spacing, expected] : {std::pair{"0.01", 2.0}, std::pair{"0.05", 1.0}}) {
+    const fs::path out = fresh_dir(std::string("threads_") + spacing);
+    const Result r = run(scene("taylor_green") + " --out " + out.string() +
+                         " --steps 2 --threads 2 --no-render --no-plot --quiet" +
+                         " --set particles.spacing=" + spacing);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(json_number(read(out / "run.json"), "threads"), expected) << spacing;
+  }
 }
 
 // --set overrides reach the run: the resolved scene in run.json carries them.

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "sph/lattice.hpp"
+#include "sph/neighbor_grid.hpp"
 #include "sph/simulation.hpp"
 
 namespace sph::testing {
@@ -54,6 +55,14 @@ inline std::array<double, 2> taylor_green(double x, double y) {
 
 inline std::array<double, 2> at_rest(double, double) {
   return {0.0, 0.0};
+}
+
+/// Sorts `p` into the cell order of `grid` and rebuilds the grid on the sorted positions:
+/// the precondition of the pair sweeps and the shifter (Simulation does it every step).
+inline void sort_by_cell(Particles& p, NeighborGrid& grid) {
+  grid.build(p.x.data(), p.y.data(), p.size());
+  p.permute(grid.sorted());
+  grid.build(p.x.data(), p.y.data(), p.size());
 }
 
 /// Advances until t_end; returns false if the run diverged.

@@ -101,9 +101,7 @@ TEST(Forces, SweepsEqualADirectSumWithEqualAndUnequalMasses) {
                              method,
                              2};
       NeighborGrid grid(s.params.domain, 2.0 * h);
-      grid.build(p.x.data(), p.y.data(), n);
-      p.permute(grid.sorted());
-      grid.build(p.x.data(), p.y.data(), n);
+      testing::sort_by_cell(p, grid);
       const Particles before = p;  // cell order, the sweeps' input
       ForceEvaluator evaluator(model);
       const double heating = evaluator.evaluate(p, grid);

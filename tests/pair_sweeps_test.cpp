@@ -27,9 +27,7 @@ struct Inputs {
       : s(testing::lattice_state(1.0, 0.8, 0.025, testing::several_modes, 0.2, Lattice::hex, 1.4)),
         grid(s.params.domain, 2.0 * s.params.smoothing_length) {
     Particles& p = s.particles;
-    grid.build(p.x.data(), p.y.data(), p.size());
-    p.permute(grid.sorted());
-    grid.build(p.x.data(), p.y.data(), p.size());
+    testing::sort_by_cell(p, grid);
     p_over_rho2.resize(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
       const auto k = static_cast<double>(i);
@@ -83,7 +81,8 @@ ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uni
   return out;
 }
 
-TEST(PairSweeps, BaselineIsAlwaysAvailableAndTheBestIsUsedByDefault) {
+// The baseline copy exists in every build; where the AVX2 copy runs, it is the one picked.
+TEST(PairSweeps, BaselineIsAlwaysAvailableAndAvxTwoIsPreferred) {
   EXPECT_TRUE(sweeps::available(sweeps::Isa::baseline));
   EXPECT_TRUE(sweeps::available(sweeps::best_isa()));
   if (sweeps::available(sweeps::Isa::avx2)) {

@@ -21,11 +21,8 @@ namespace {
 /// The particles of `s` sorted into the cell order of `grid` (the shifter's precondition),
 /// each with the rest density (the lattice mass makes the unjittered lattice sum to rho0).
 void prepare(testing::State& s, NeighborGrid& grid) {
-  Particles& p = s.particles;
-  grid.build(p.x.data(), p.y.data(), p.size());
-  p.permute(grid.sorted());
-  grid.build(p.x.data(), p.y.data(), p.size());
-  std::fill(p.density.begin(), p.density.end(), s.params.fluid.rest_density);
+  testing::sort_by_cell(s.particles, grid);
+  std::fill(s.particles.density.begin(), s.particles.density.end(), s.params.fluid.rest_density);
 }
 
 ShiftingParams sun_2017() {

@@ -134,7 +134,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
                          .sum = sum,
                          .uniform = uniform});
   // sum[k] is sum_j m_j f(q_ij), or sum_j f(q_ij) when the masses are all common_mass.
-  const double sum_mass = common_mass > 0.0 ? common_mass : 1.0;
+  const double sum_mass = uniform ? common_mass : 1.0;
 
   const bool wall_density = walls_ && model_.walls.in_density;
   if (!wall_density) {

@@ -15,10 +15,11 @@ ParticleShifter::ParticleShifter(const ShiftingParams& params, double smoothing_
 void ParticleShifter::apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid,
                             double dt, double* extra_vx, double* extra_vy) {
   const auto n = static_cast<std::int64_t>(fluid);
-  shift_x_.assign(fluid, 0.0);
-  shift_y_.assign(fluid, 0.0);
-  dvx_.assign(fluid, 0.0);
-  dvy_.assign(fluid, 0.0);
+  // Every entry is written by the gather below (no zeroing pass).
+  shift_x_.resize(fluid);
+  shift_y_.resize(fluid);
+  dvx_.resize(fluid);
+  dvy_.resize(fluid);
   double* x = particles.x.data();
   double* y = particles.y.data();
   double* vx = particles.vx.data();
@@ -104,7 +105,10 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
       }
       shift_x_[i] = sx;
       shift_y_[i] = sy;
-      if (!correct) continue;
+      if (!correct) {
+        dvx_[i] = dvy_[i] = 0.0;
+        continue;
+      }
       // grad v = U L with L = B^-1 (first-order consistent gradient); B is ~I on a regular
       // arrangement. A singular B (an isolated particle) falls back to the plain gradient.
       const double det = bxx * byy - bxy * byx;

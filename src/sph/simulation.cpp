@@ -17,13 +17,13 @@ namespace sph {
 
 namespace {
 
-/// Runs body(i) for every i in [0, n), split statically over `threads` (OpenMP threads;
-/// 0 = the OpenMP default). For element-wise updates, whose result does not depend on the
+/// Runs body(i) for every i in [0, n), split statically over `threads` (>= 1: the run's
+/// count, threads_for()). For element-wise updates, whose result does not depend on the
 /// number of threads.
 template <class Body>
 void for_each_index(std::size_t n, int threads, Body&& body) {
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < count; ++i)
     body(static_cast<std::size_t>(i));
 }
