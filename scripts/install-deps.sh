@@ -21,7 +21,7 @@ PACKAGES=(
   # the scene fuzzer (scripts/fuzz.sh): clang++ with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
   # SPH core, scenes and tests
-  libtomlplusplus-dev libmuparser-dev libeigen3-dev
+  libtomlplusplus-dev libmuparser-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # headless rendering
   libosmesa6-dev libglm-dev libpng-dev libfreetype-dev fonts-dejavu-core
