@@ -1,5 +1,14 @@
 #include "config.hpp"
 
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <tuple>
+
+#include "particles.hpp"
+
 namespace sph {
 
 std::string_view to_string(EquationOfState v) {
@@ -38,6 +47,183 @@ std::string_view to_string(InitialDensity v) {
       return "hydrostatic";
   }
   return "unknown";
+}
+
+}  // namespace sph
+
+// ---------------------------------------------------------------------------------------------
+// The core's parameter checks.
+
+namespace sph {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+std::string shortest(double value) {
+  std::array<char, 64> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return std::string(buffer.data(), result.ptr);
+}
+
+constexpr Bound positive{0.0, inf, false, false};
+constexpr Bound non_negative{0.0, inf, true, false};
+constexpr Bound finite{-inf, inf, false, false};
+
+// clang-format off
+constexpr std::array rules{
+    FieldRule{"fluid.rest_density", positive, [](const SimulationParams& p) { return p.fluid.rest_density; }},
+    FieldRule{"fluid.sound_speed", positive, [](const SimulationParams& p) { return p.fluid.sound_speed; }},
+    FieldRule{"fluid.gamma", positive, [](const SimulationParams& p) { return p.fluid.gamma; }},
+    FieldRule{"fluid.background_pressure", non_negative, [](const SimulationParams& p) { return p.fluid.background_pressure; }},
+    FieldRule{"fluid.gravity_x", finite, [](const SimulationParams& p) { return p.fluid.gravity_x; }},
+    FieldRule{"fluid.gravity_y", finite, [](const SimulationParams& p) { return p.fluid.gravity_y; }},
+    FieldRule{"fluid.viscosity.alpha", non_negative, [](const SimulationParams& p) { return p.fluid.viscosity.alpha; }},
+    FieldRule{"fluid.viscosity.beta", non_negative, [](const SimulationParams& p) { return p.fluid.viscosity.beta; }},
+    FieldRule{"fluid.viscosity.eta2", positive, [](const SimulationParams& p) { return p.fluid.viscosity.eta2; }},
+    FieldRule{"smoothing_length", positive, [](const SimulationParams& p) { return p.smoothing_length; }},
+    FieldRule{"walls.strength", positive, [](const SimulationParams& p) { return p.walls.strength; }, true},
+    FieldRule{"walls.cutoff", positive, [](const SimulationParams& p) { return p.walls.cutoff; }, true},
+    FieldRule{"walls.exponent_2", positive, [](const SimulationParams& p) { return p.walls.exponent_2; }, true},
+    // Bounded: (W / W(dx))^n reaches ~1.7^n for two particles on top of each other, which
+    // overflows for a huge n; Sun et al. (2017) and Monaghan (2000) take 4.
+    FieldRule{"shifting.coefficient", non_negative, [](const SimulationParams& p) { return p.shifting.coefficient; }},
+    FieldRule{"shifting.anti_clumping", non_negative, [](const SimulationParams& p) { return p.shifting.anti_clumping; }},
+    FieldRule{"shifting.anti_clumping_exponent", Bound{0.0, 12.0, false, true}, [](const SimulationParams& p) { return p.shifting.anti_clumping_exponent; }},
+    FieldRule{"shifting.max_shift", Bound{0.0, 0.5, false, true}, [](const SimulationParams& p) { return p.shifting.max_shift; }},
+    FieldRule{"time.cfl", positive, [](const SimulationParams& p) { return p.time.cfl; }},
+    FieldRule{"time.force_factor", positive, [](const SimulationParams& p) { return p.time.force_factor; }},
+    FieldRule{"time.t_end", positive, [](const SimulationParams& p) { return p.time.t_end; }},
+    FieldRule{"divergence.max_density_deviation", positive, [](const SimulationParams& p) { return p.divergence.max_density_deviation; }},
+};
+// clang-format on
+
+[[noreturn]] void fail(std::string field, std::string reason) {
+  throw ParamError(std::move(field), std::move(reason));
+}
+
+/// The rules that tie fields together.
+void check_combinations(const SimulationParams& p, bool walls) {
+  const FluidParams& fluid = p.fluid;
+  if (fluid.eos == EquationOfState::tait && !(fluid.gamma > 1.0)) {
+    // (S-16) internal energy has (gamma - 1) in a denominator; Tait's gamma is ~7.
+    fail("fluid.gamma",
+         "must be > 1 with the Tait equation of state, got " + shortest(fluid.gamma));
+  }
+  // METHOD.md "Momentum": + g. Along a periodic axis g has no potential (the fluid would
+  // gain energy at every lap), so gravity is only for closed axes.
+  for (const auto& [field, g, periodic] :
+       {std::tuple{"fluid.gravity_x", fluid.gravity_x, p.domain.periodic_x},
+        std::tuple{"fluid.gravity_y", fluid.gravity_y, p.domain.periodic_y}}) {
+    if (g != 0.0 && periodic) {
+      fail(field, "gravity along a periodic axis is not supported (close that axis, with walls)");
+    }
+  }
+  if (fluid.initial_density != InitialDensity::summation &&
+      fluid.density != DensityMethod::continuity) {
+    fail("fluid.initial_density",
+         "only the continuity density starts from it; summation density is recomputed from "
+         "the positions");
+  }
+  if (walls && !(p.walls.exponent_1 > p.walls.exponent_2)) {
+    fail("walls.exponent_1", "must be > the second exponent " + shortest(p.walls.exponent_2) +
+                                 ", got " + shortest(p.walls.exponent_1));
+  }
+  // The wall sweep reuses the fluid grid's stencils, which reach the kernel support.
+  if (walls && p.walls.cutoff > 2.0 * p.smoothing_length) {
+    fail("walls.cutoff", "must lie in (0, 2h] = (0, " + shortest(2.0 * p.smoothing_length) +
+                             "], got " + shortest(p.walls.cutoff));
+  }
+  if (p.shifting.active()) {
+    // The shift moves particles down the concentration gradient: with continuity density the
+    // density would need its own correction, and at a wall or free surface (where the
+    // concentration drops) it would push particles out; neither is implemented.
+    if (fluid.density != DensityMethod::summation) {
+      fail("shifting.coefficient",
+           "needs summation density (the shift does not correct an integrated density)");
+    }
+    if (walls) {
+      fail("shifting.coefficient",
+           "is for wall-free (periodic) fluid only: at a wall or free surface the "
+           "concentration gradient would push particles out");
+    }
+  }
+}
+
+}  // namespace
+
+ParamError::ParamError(std::string field, std::string reason)
+    : std::invalid_argument(field.empty() ? reason : field + ": " + reason),
+      field_(std::move(field)),
+      reason_(std::move(reason)) {}
+
+bool Bound::contains(double value) const {
+  if (!std::isfinite(value)) return false;
+  const bool above = low_closed ? value >= low : value > low;
+  const bool below = high_closed ? value <= high : value < high;
+  return above && below;
+}
+
+std::string Bound::text() const {
+  const bool open_low = std::isinf(low), open_high = std::isinf(high);
+  if (open_low && open_high) return "finite";
+  // Appending, not char* + string: GCC 12 warns falsely (-Wrestrict) on that.
+  std::string text;
+  if (open_high) return text.append(low_closed ? ">= " : "> ").append(shortest(low));
+  if (open_low) return text.append(high_closed ? "<= " : "< ").append(shortest(high));
+  return text.append(low_closed ? "[" : "(")
+      .append(shortest(low))
+      .append(", ")
+      .append(shortest(high))
+      .append(high_closed ? "]" : ")");
+}
+
+std::string Bound::requirement() const {
+  return std::string(std::isinf(low) || std::isinf(high) ? "must be " : "must lie in ")
+      .append(text());
+}
+
+std::span<const FieldRule> field_rules() {
+  return rules;
+}
+
+const FieldRule& field_rule(std::string_view field) {
+  for (const FieldRule& rule : rules) {
+    if (rule.field == field) return rule;
+  }
+  throw std::logic_error("no rule for the field " + std::string(field));
+}
+
+void check_fields(const SimulationParams& p, bool walls) {
+  if (p.threads < 0) fail("threads", "must be >= 0 (0 = the OpenMP default)");
+  if (p.min_particles_per_thread < 1) fail("min_particles_per_thread", "must be >= 1");
+  for (const FieldRule& rule : rules) {
+    if (rule.walls_only && !walls) continue;
+    const double value = rule.value(p);
+    if (!rule.bound.contains(value)) {
+      fail(std::string(rule.field), rule.bound.requirement() + ", got " + shortest(value));
+    }
+  }
+  check_combinations(p, walls);
+}
+
+void check_params(const SimulationParams& p, const Particles& particles) {
+  const bool walls = std::any_of(particles.kind.begin(), particles.kind.end(),
+                                 [](ParticleKind k) { return k == ParticleKind::wall; });
+  check_fields(p, walls);
+  if (walls && std::none_of(particles.kind.begin(), particles.kind.end(),
+                            [](ParticleKind k) { return k == ParticleKind::fluid; })) {
+    fail("", "no fluid particles, only walls");
+  }
+  // Along a closed axis nothing wraps: every particle must start inside the box.
+  for (std::size_t i = 0; i < particles.x.size() && i < particles.y.size(); ++i) {
+    if ((!p.domain.periodic_x && !(particles.x[i] >= 0.0 && particles.x[i] <= p.domain.width)) ||
+        (!p.domain.periodic_y && !(particles.y[i] >= 0.0 && particles.y[i] <= p.domain.height))) {
+      fail("", "a particle lies outside the box along a closed axis");
+    }
+  }
+  if (particles.size() == 0) fail("", "no particles");
+  if (particles.size() >= std::numeric_limits<std::uint32_t>::max()) fail("", "too many particles");
 }
 
 }  // namespace sph

@@ -7,11 +7,16 @@
 /// (length L), unit speed U and unit rest density. "density" is a 2-D (areal) density.
 
 #include <cstdint>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace sph {
+
+struct Particles;
+struct SimulationParams;
 
 /// Equation of state, METHOD.md "Equation of state".
 enum class EquationOfState {
@@ -171,6 +176,62 @@ struct SimulationParams {
   /// so this changes only speed.
   int min_particles_per_thread = 1024;
 };
+
+/// A parameter the core refuses: which field of SimulationParams ("fluid.sound_speed", the
+/// path of its members) and why ("must be > 0, got -1"). It names no scene key: the scene
+/// layer maps the field to the key that fills it.
+class ParamError : public std::invalid_argument {
+ public:
+  ParamError(std::string field, std::string reason);
+  /// Dotted member path in SimulationParams; empty for a fault of the particles.
+  const std::string& field() const { return field_; }
+  /// What is wrong, without the field ("must be > 0, got -1").
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string field_;
+  std::string reason_;
+};
+
+/// An interval of allowed values; an infinite end means no bound on that side (the value must
+/// still be finite).
+struct Bound {
+  double low;
+  double high;
+  bool low_closed;
+  bool high_closed;
+  bool contains(double value) const;
+  /// "> 0", ">= 0", "(0, 3]", "[0, 0.5)", "finite".
+  std::string text() const;
+  /// "must be > 0", "must lie in (0, 3]", "must be finite".
+  std::string requirement() const;
+};
+
+/// The range of one numeric field of SimulationParams, declared once: check_params tests
+/// it, the scene layer applies it to the key that fills the field and documents it.
+struct FieldRule {
+  std::string_view field;                      ///< member path, "fluid.sound_speed"
+  Bound bound;                                 ///< allowed values
+  double (*value)(const SimulationParams& p);  ///< the field's value
+  bool walls_only = false;                     ///< checked only when the particles include walls
+};
+
+/// Every FieldRule, in the order check_params tests them.
+std::span<const FieldRule> field_rules();
+
+/// The rule of `field`; throws std::logic_error for a field without one.
+const FieldRule& field_rule(std::string_view field);
+
+/// The checks of the parameters alone: every FieldRule, then the rules that tie fields
+/// together (the Tait gamma, gravity along a periodic axis, the wall exponents and cutoff,
+/// shifting and the density method). `walls`: the particles include wall particles.
+/// \throws ParamError naming the first field that fails
+void check_fields(const SimulationParams& p, bool walls);
+
+/// check_fields and the particles against the parameters (some fluid, inside a closed box,
+/// at most 2^32 - 2 of them). The Simulation constructor calls it.
+/// \throws ParamError (field empty for a fault of the particles)
+void check_params(const SimulationParams& p, const Particles& particles);
 
 std::string_view to_string(EquationOfState v);
 std::string_view to_string(DensityMethod v);
