@@ -231,10 +231,12 @@ TEST(MakeParticles, FillSelectsPartOfTheBox) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Defaults: an empty file is a valid scene, and every value is the one docs/SCENES.md lists.
+// Defaults: a file that sets one key is a valid scene, and every other value is the one
+// docs/SCENES.md lists (an empty file is refused: tests/scene_hostile_test.cpp).
 
 TEST(Defaults, AreTheDocumentedOnes) {
-  const Scene scene = sph::scene::load_scene(write_file("empty_scene.toml", ""));
+  const Scene scene =
+      sph::scene::load_scene(write_file("empty_scene.toml", "[time]\nt_end = 1.0\n"));
   EXPECT_EQ(scene.name, "empty_scene");
   EXPECT_EQ(scene.description, "");
   EXPECT_EQ(scene.sim.domain.width, 1.0);
@@ -244,6 +246,8 @@ TEST(Defaults, AreTheDocumentedOnes) {
   EXPECT_EQ(scene.sim.fluid.sound_speed, 10.0);
   EXPECT_EQ(scene.sim.fluid.gamma, 1.0);
   EXPECT_EQ(scene.sim.fluid.density, sph::DensityMethod::summation);
+  // p(rho0) = c^2 rho0 / gamma of (S-15): a resting lattice is stable with it subtracted.
+  EXPECT_EQ(scene.sim.fluid.background_pressure, 100.0);
   EXPECT_EQ(scene.sim.fluid.viscosity.alpha, 0.0);
   EXPECT_EQ(scene.sim.fluid.viscosity.beta, 0.0);
   EXPECT_EQ(scene.sim.fluid.viscosity.eta2, 0.01);
@@ -328,7 +332,7 @@ TEST(Overrides, SetNumbersEnumsAndNestedKeys) {
 }
 
 TEST(Overrides, CreateGroupsTheFileLacks) {
-  const Scene scene = sph::scene::load_scene(write_file("no_groups.toml", ""),
+  const Scene scene = sph::scene::load_scene(write_file("no_groups.toml", "description = \"\"\n"),
                                              {"fluid.viscosity.beta=1", "output.width=64"});
   EXPECT_EQ(scene.sim.fluid.viscosity.beta, 1.0);
   EXPECT_EQ(scene.output.width, 64);
@@ -385,8 +389,7 @@ TEST(Overrides, ShiftingValuesAreChecked) {
   const std::string continuity =
       load_error(tg, {"shifting.coefficient=2", "fluid.density=continuity"});
   EXPECT_NE(continuity.find("shifting.coefficient"), std::string::npos) << continuity;
-  EXPECT_NE(continuity.find("needs fluid.density = \"summation\""), std::string::npos)
-      << continuity;
+  EXPECT_NE(continuity.find("needs summation density"), std::string::npos) << continuity;
   const std::string walls = load_error(
       tg,
       {"domain.periodic_y=false", "walls.sides=[\"bottom\", \"top\"]", "shifting.coefficient=2"});
@@ -526,7 +529,7 @@ const std::vector<ErrorCase> error_cases{
     {"sound_speed_negative", "[fluid]\nsound_speed = -10\n", 2, "fluid.sound_speed", "> 0"},
     {"gamma_zero", "[fluid]\ngamma = 0.0\n", 2, "fluid.gamma", "must be > 0"},
     {"tait_gamma_one", "[fluid]\neos = \"tait\"\ngamma = 1.0\n", 3, "fluid.gamma",
-     "must be > 1 with eos = \"tait\""},
+     "must be > 1 with the Tait equation of state"},
     {"eos_unknown", "[fluid]\neos = \"ideal\"\n", 2, "fluid.eos",
      "'ideal' is not one of isothermal | tait"},
     {"density_unknown", "[fluid]\ndensity = \"sph\"\n", 2, "fluid.density",
@@ -541,8 +544,8 @@ const std::vector<ErrorCase> error_cases{
     {"spacing_negative", "[particles]\nspacing = -0.02\n", 2, "particles.spacing", "> 0"},
     {"spacing_too_coarse", "[domain]\nsize = [1.0, 1.0]\n[particles]\nspacing = 0.8\n", 4,
      "particles.spacing", "fewer than 2 lattice sites"},
-    {"h_over_dx_zero", "[particles]\nh_over_dx = 0\n", 2, "particles.h_over_dx", "(0, 3]"},
-    {"h_over_dx_above_3", "[particles]\nh_over_dx = 3.5\n", 2, "particles.h_over_dx", "(0, 3]"},
+    {"h_over_dx_zero", "[particles]\nh_over_dx = 0\n", 2, "particles.h_over_dx", "[0.5, 3]"},
+    {"h_over_dx_above_3", "[particles]\nh_over_dx = 3.5\n", 2, "particles.h_over_dx", "[0.5, 3]"},
     {"jitter_negative", "[particles]\njitter = -0.1\n", 2, "particles.jitter", "[0, 0.5)"},
     {"jitter_half", "[particles]\njitter = 0.5\n", 2, "particles.jitter", "[0, 0.5)"},
     {"seed_negative", "[particles]\nseed = -1\n", 2, "particles.seed", ">= 0"},
@@ -558,7 +561,7 @@ const std::vector<ErrorCase> error_cases{
     // [output]
     {"csv_every_zero", "[output]\ncsv_every = 0\n", 2, "output.csv_every", ">= 1"},
     {"dump_every_negative", "[output]\ndump_every = -1\n", 2, "output.dump_every", ">= 0"},
-    {"fps_zero", "[output]\nfps = 0\n", 2, "output.fps", "> 0"},
+    {"fps_zero", "[output]\nfps = 0\n", 2, "output.fps", "(0, 10000]"},
     {"color_unknown", "[output]\ncolor = \"vorticity\"\n", 2, "output.color",
      "not one of density | speed | pressure"},
     {"mode_unknown", "[output]\nmode = \"points\"\n", 2, "output.mode",
@@ -576,8 +579,8 @@ const std::vector<ErrorCase> error_cases{
     {"colormap_empty", "[output]\ncolormap = \"\"\n", 2, "output.colormap", "must not be empty"},
     {"video_name_empty", "[output]\nvideo_name = \"\"\n", 2, "output.video_name",
      "must not be empty"},
-    {"name_empty", "name = \"\"\n", 1, "name", "non-empty"},
-    {"name_with_slash", "name = \"a/b\"\n", 1, "name", "without '/'"},
+    {"name_empty", "name = \"\"\n", 1, "name", "must not be empty"},
+    {"name_with_slash", "name = \"a/b\"\n", 1, "name", "path separator"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Table, SceneErrors, testing::ValuesIn(error_cases),

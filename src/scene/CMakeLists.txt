@@ -17,7 +17,7 @@ if(NOT TARGET muparser::muparser)
   add_library(muparser::muparser ALIAS PkgConfig::SPH_MUPARSER)
 endif()
 
-add_library(sph_scene scene.cpp)
+add_library(sph_scene scene.cpp key_table.cpp names.cpp reference.cpp text.cpp)
 add_library(sph::scene ALIAS sph_scene)
 target_include_directories(sph_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sph_scene

@@ -2,7 +2,8 @@
 /// \file scene.hpp
 /// Scene files: a TOML description of one run (box, fluid, lattice, initial velocity field,
 /// time stepping and output), parsed and validated into the core's plain configuration
-/// structs. Every key, its unit, default and range is documented in docs/SCENES.md.
+/// structs. Every key is declared once (key_table.cpp): its type, unit, default, range and
+/// doc; key_reference_markdown() writes the reference table of docs/SCENES.md from it.
 ///
 /// The core (src/sph) knows nothing of this library; this library only fills its structs.
 
@@ -23,11 +24,11 @@ namespace sph::scene {
 struct OutputParams {
   int csv_every = 1;   ///< steps between rows of diagnostics.csv (>= 1) [steps]
   int dump_every = 0;  ///< steps between particle CSV dumps; 0 = first and final state only
-  double fps = 30.0;   ///< frames per unit of simulated time (> 0) [1/time]
+  double fps = 30.0;   ///< frames per unit of simulated time, (0, 1e4] [1/time]
   std::string color = "density";  ///< coloured quantity: density | speed | pressure
   std::string mode = "field";     ///< field (kernel-interpolated image) | particles (splats)
-  int width = 512;                ///< frame width, 16 .. 8192 [pixels]
-  int height = 512;               ///< frame height, 16 .. 8192 [pixels]
+  int width = 512;                ///< frame width, even, 64 .. 8192 [pixels]
+  int height = 512;               ///< frame height, even, 64 .. 8192 [pixels]
   bool has_color_range = false;   ///< true: the range below; false: chosen from the first frame
   double color_min = 0.0;         ///< value mapped to the low end of the colormap [unit of color]
   double color_max = 1.0;         ///< value mapped to the high end (> color_min)
@@ -103,6 +104,15 @@ Scene parse_scene(const std::string& content, const std::filesystem::path& file,
 /// `fill(x, y) != 0` and the velocity (u(x, y), v(x, y)). Sets `scene.sim.smoothing_length`.
 /// \throws SceneError if an expression does not compile or a velocity is not finite.
 sph::Particles make_particles(Scene& scene);
+
+/// The key reference: a Markdown table of every key (type, unit, default, valid values,
+/// meaning) in the order of to_toml, as docs/SCENES.md holds it (tests/scene_keys_main.cpp
+/// prints it; a test checks the document is current).
+std::string key_reference_markdown();
+
+/// The scene key that fills the SimulationParams member `field` (a sph::ParamError's field,
+/// "fluid.sound_speed"), or "" when no key does ("threads").
+std::string scene_key_of_field(std::string_view field);
 
 /// The resolved scene as TOML text with every key written out; load_scene reads it back to
 /// an equal Scene (except `source`). run.json and checkpoints embed it.

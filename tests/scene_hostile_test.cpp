@@ -1,0 +1,318 @@
+// A scene file is input from anyone: the loader refuses, with a SceneError naming file, line
+// and key, every name that could leave the run's folder or reach a shell, every count or
+// loop bound that could overflow or run away, every expression that is not a pure
+// expression of x and y, and an empty scene; it names the key the user set, quotes at most
+// ~60 bytes of a value, and its defaults are a fluid that stays at rest. The corpus
+// tests/hostile-scenes/ replays attacks through the loader.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+#include "sph/config.hpp"
+#include "sph/simulation.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sph::scene::SceneError;
+
+/// The longest message a refusal of a huge value may give [bytes].
+constexpr std::size_t short_message = 400;
+
+struct Refusal {
+  bool refused = false;
+  std::string key;
+  std::string message;
+};
+
+Refusal refusal(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    sph::scene::parse_scene(text, "hostile.toml", overrides);
+  } catch (const SceneError& error) {
+    return {true, error.key(), error.what()};
+  }
+  return {};
+}
+
+/// A closed-box scene with a wall, for keys that matter only with walls.
+const std::string boxed = "[domain]\nperiodic_x = false\n[walls]\nsides = [\"left\"]\n";
+
+// ---------------------------------------------------------------------------------------------
+// Names: a file name inside the output folder and an argument to helper programs.
+
+TEST(Names, RefuseSeparatorsDotsQuotesControlsAndLeadingDashOrDot) {
+  for (const std::string bad : {"a/b", "a\\\\b", "..", "a..b", "x'y", "x\\\"y", "x`y", "a\\tb",
+                                "a\\u007fb", "-rf", ".hidden", ""}) {
+    SCOPED_TRACE(bad);
+    const Refusal name = refusal("name = \"" + bad + "\"\n");
+    EXPECT_TRUE(name.refused);
+    EXPECT_EQ(name.key, "name");
+    EXPECT_NE(name.message.find("hostile.toml:1:"), std::string::npos) << name.message;
+    const Refusal video = refusal("[output]\nvideo_name = \"" + bad + ".mp4\"\n");
+    EXPECT_TRUE(video.refused);
+    EXPECT_EQ(video.key, "output.video_name");
+    EXPECT_NE(video.message.find("hostile.toml:2:"), std::string::npos) << video.message;
+  }
+}
+
+TEST(Names, AcceptOrdinaryNames) {
+  for (const std::string good :
+       {"taylor_green", "run-2", "tg 50x50", "r\\u00e9sum\\u00e9", "a.b"}) {
+    SCOPED_TRACE(good);
+    EXPECT_FALSE(refusal("name = \"" + good + "\"\n").refused);
+    EXPECT_FALSE(refusal("[output]\nvideo_name = \"" + good + ".mp4\"\n").refused);
+  }
+}
+
+// The limit is 100 bytes; a 300-byte name fails at load time, not when the run ends.
+TEST(Names, HaveALengthLimit) {
+  EXPECT_FALSE(refusal("name = \"" + std::string(100, 'n') + "\"\n").refused);
+  const Refusal long_name = refusal("name = \"" + std::string(300, 'n') + "\"\n");
+  EXPECT_EQ(long_name.key, "name");
+  EXPECT_NE(long_name.message.find("300 bytes long, more than 100"), std::string::npos);
+  // A video name's stem has the same limit (so the default, name + ".mp4", always passes).
+  EXPECT_EQ(refusal("[output]\nvideo_name = \"" + std::string(101, 'n') + ".mp4\"\n").key,
+            "output.video_name");
+}
+
+// A video name must be an .mp4, which no file the run writes is (diagnostics.csv, run.json,
+// checkpoint.bin, ...), and must have a stem.
+TEST(Names, VideoNameIsAnMp4OtherThanTheRunsFiles) {
+  for (const std::string bad : {"diagnostics.csv", "run.json", "checkpoint.bin", "frames", ".mp4",
+                                "video.MP4", "video.mp4.sh"}) {
+    SCOPED_TRACE(bad);
+    const Refusal video = refusal("[output]\nvideo_name = \"" + bad + "\"\n");
+    EXPECT_EQ(video.key, "output.video_name");
+  }
+  EXPECT_NE(refusal("[output]\nvideo_name = \"run.json\"\n").message.find("must end in \".mp4\""),
+            std::string::npos);
+}
+
+// A bad default name (the file's stem) is reported at `name` and says it is the default.
+TEST(Names, ABadFileStemIsReportedAsTheDefault) {
+  Refusal stem;
+  try {
+    sph::scene::parse_scene("[time]\nt_end = 1.0\n", "it's.toml");
+  } catch (const SceneError& error) {
+    stem = {true, error.key(), error.what()};
+  }
+  EXPECT_EQ(stem.key, "name");
+  EXPECT_NE(stem.message.find("the default (the file's stem)"), std::string::npos) << stem.message;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Counts and loop bounds.
+
+TEST(Counts, WallParticlesAreCountedBeforeTheyAreLaid) {
+  const Refusal sides = refusal(boxed, {"walls.spacing=1e-300"});
+  EXPECT_EQ(sides.key, "walls.spacing");
+  EXPECT_NE(sides.message.find("wall particles, more than 1e+08"), std::string::npos)
+      << sides.message;
+  EXPECT_EQ(refusal("[walls]\nsegments = [[0.1, 0.1, 0.9, 0.1]]\nspacing = 1e-12\n").key,
+            "walls.spacing");
+  const Refusal region = refusal("[walls]\nregion = \"x < 0.2\"\nspacing = 1e-7\n");
+  EXPECT_EQ(region.key, "walls.spacing");
+  EXPECT_NE(region.message.find("outlines walls.region"), std::string::npos) << region.message;
+  // Ordinary wall spacings pass.
+  EXPECT_FALSE(refusal(boxed, {"walls.spacing=0.001"}).refused);
+}
+
+TEST(Counts, LatticeSitesAreBounded) {
+  const Refusal sites = refusal("[particles]\nspacing = 1e-300\n");
+  EXPECT_EQ(sites.key, "particles.spacing");
+  EXPECT_NE(sites.message.find("lattice sites"), std::string::npos) << sites.message;
+}
+
+TEST(Counts, FramesPerTimeAndFramesInAllAreBounded) {
+  EXPECT_FALSE(refusal("[output]\nfps = 10000\n").refused);
+  for (const std::string fps : {"1e10", "1e308", "10000.5"}) {
+    EXPECT_EQ(refusal("[output]\nfps = " + fps + "\n").key, "output.fps") << fps;
+  }
+  // 1e4 fps for 1e3 time units is 1e7 frames, the limit; twice that is refused, at the key
+  // the file sets.
+  EXPECT_FALSE(refusal("[time]\nt_end = 1000\n[output]\nfps = 10000\n").refused);
+  const Refusal frames = refusal("[time]\nt_end = 2000\n[output]\nfps = 10000\n");
+  EXPECT_EQ(frames.key, "output.fps");
+  EXPECT_NE(frames.message.find("2e+07 frames"), std::string::npos) << frames.message;
+  EXPECT_EQ(refusal("[time]\nt_end = 1e9\n").key, "time.t_end");
+}
+
+// The colour bar steps through the range: a width that is not a normal number, or that
+// vanishes against the values, is refused.
+TEST(Counts, ColourRangeWidthIsANormalNumberRelativeToTheValues) {
+  for (const std::string range :
+       {"[0.0, 1e-320]", "[1000000.0, 1000000.000001]", "[1, 1]", "[2, 1]", "[-1e308, 1e308]"}) {
+    EXPECT_EQ(refusal("[output]\ncolor_range = " + range + "\n").key, "output.color_range")
+        << range;
+  }
+  for (const std::string range : {"[0.99, 1.01]", "[0.0, 1e-300]", "[-1e-3, 1e-3]"}) {
+    EXPECT_FALSE(refusal("[output]\ncolor_range = " + range + "\n").refused) << range;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Attribution: each error names the key the user set.
+
+TEST(Attribution, ADerivedDefaultBlamesTheKeyItComesFrom) {
+  // The default walls.strength 0.05 c^2 underflows to 0.
+  const Refusal tiny_c = refusal("[fluid]\nsound_speed = 1e-308\n");
+  EXPECT_EQ(tiny_c.key, "fluid.sound_speed");
+  EXPECT_NE(tiny_c.message.find("hostile.toml:2:"), std::string::npos) << tiny_c.message;
+  EXPECT_NE(tiny_c.message.find("walls.strength the default"), std::string::npos) << tiny_c.message;
+  // With the strength set, the same sound speed is the scene's own business.
+  EXPECT_FALSE(refusal("[fluid]\nsound_speed = 1e-308\n[walls]\nstrength = 1.0\n").refused);
+}
+
+TEST(Attribution, SmallHOverDxIsReportedAtItsKey) {
+  for (const std::string& scene :
+       {std::string("[particles]\nh_over_dx = 0.3\n"), boxed + "[particles]\nh_over_dx = 0.3\n"}) {
+    const Refusal small_h = refusal(scene);
+    EXPECT_EQ(small_h.key, "particles.h_over_dx") << small_h.message;
+    EXPECT_NE(small_h.message.find("must lie in [0.5, 3]"), std::string::npos) << small_h.message;
+  }
+}
+
+// The core's checks report a field of SimulationParams and no TOML key; the scene layer
+// names the key that fills it.
+TEST(Attribution, CoreChecksNameFieldsAndTheSceneMapsThemToKeys) {
+  sph::SimulationParams params;
+  params.fluid.eos = sph::EquationOfState::tait;  // gamma 1: (S-16) needs gamma > 1
+  try {
+    sph::check_fields(params, false);
+    FAIL() << "accepted a Tait gamma of 1";
+  } catch (const sph::ParamError& error) {
+    EXPECT_EQ(error.field(), "fluid.gamma");
+    EXPECT_EQ(std::string(error.what()).find("key"), std::string::npos) << error.what();
+  }
+  const Refusal tait = refusal("[fluid]\neos = \"tait\"\ngamma = 1.0\n");
+  EXPECT_EQ(tait.key, "fluid.gamma");
+  EXPECT_NE(tait.message.find("hostile.toml:3:"), std::string::npos) << tait.message;
+  // Every field the core declares a rule for is filled by some key.
+  for (const sph::FieldRule& rule : sph::field_rules()) {
+    EXPECT_FALSE(sph::scene::scene_key_of_field(rule.field).empty()) << rule.field;
+  }
+  EXPECT_EQ(sph::scene::scene_key_of_field("fluid.sound_speed"), "fluid.sound_speed");
+  EXPECT_EQ(sph::scene::scene_key_of_field("walls.exponent_1"), "walls.p1");
+  EXPECT_EQ(sph::scene::scene_key_of_field("threads"), "");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Messages quote at most ~60 bytes of a value.
+
+TEST(Messages, QuoteAtMostSixtyBytesOfAValue) {
+  const std::string huge(1 << 20, 'x');
+  for (const Refusal& error :
+       {refusal("[initial]\nu = \"" + huge + " +\"\n"),
+        refusal("[initial]\nu = \"1\"\n", {"initial.u=" + huge + "+"}),
+        refusal("[output]\ncolor = \"" + huge + "\"\n"), refusal("name = \"" + huge + "\"\n"),
+        refusal("[time]\n" + huge + " = 1\n"), refusal("[time]\nt_end = 1\n", {huge + "=1"})}) {
+    EXPECT_TRUE(error.refused);
+    EXPECT_LT(error.message.size(), short_message) << error.message.substr(0, 200);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Expressions are pure expressions of x and y.
+
+TEST(Expressions, AssignmentsAreRefused) {
+  for (const std::string bad : {"x=1", "x = 1", "y+=1", "x-=2", "x*=2", "y/=2", "(x=0.5)+1"}) {
+    for (const std::string key : {"u", "v"}) {
+      const Refusal error = refusal("[initial]\n" + key + " = \"" + bad + "\"\n");
+      EXPECT_EQ(error.key, "initial." + key) << bad;
+      EXPECT_NE(error.message.find("not an assignment"), std::string::npos) << error.message;
+    }
+  }
+  EXPECT_EQ(refusal("[particles]\nfill = \"x=1\"\n").key, "particles.fill");
+  EXPECT_EQ(refusal("[walls]\nregion = \"x=1\"\n").key, "walls.region");
+  // Comparisons are expressions.
+  for (const std::string good : {"x==0.5", "x<=0.5", "x>=0.5", "x!=0.5", "(x<0.5) == (y<0.5)"}) {
+    EXPECT_FALSE(refusal("[particles]\nfill = \"(" + good + ") + 1\"\n").refused) << good;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The empty scene, and the defaults.
+
+TEST(EmptyScene, IsRefusedSayingWhatASceneNeeds) {
+  for (const std::string empty : {"", "# only a comment\n\n# and another\n", "\n\n  \n"}) {
+    const Refusal error = refusal(empty);
+    EXPECT_TRUE(error.refused);
+    EXPECT_EQ(error.key, "");
+    EXPECT_EQ(error.message.rfind("hostile.toml: the scene sets no key", 0), 0u) << error.message;
+  }
+  EXPECT_FALSE(refusal("[time]\nt_end = 1.0\n").refused);
+}
+
+/// The largest particle speed of `scene`'s fluid after running to its t_end.
+double max_speed_at_end(const std::string& scene_text) {
+  sph::scene::Scene scene = sph::scene::parse_scene(scene_text, "at_rest.toml");
+  sph::Simulation simulation(scene.sim, sph::scene::make_particles(scene));
+  while (simulation.time() < scene.sim.time.t_end) {
+    if (simulation.step() != sph::StepStatus::ok) return INFINITY;
+  }
+  const sph::Particles& p = simulation.particles();
+  double fastest = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    fastest = std::max(fastest, std::hypot(p.vx[i], p.vy[i]));
+  return fastest;
+}
+
+// The minimal scene (one key: how long) is the defaults: a square lattice at rest, h/dx 1.3,
+// isothermal c = 10. With the default background pressure p(rho0) subtracted it stays at
+// rest to round-off over t = 1 (|v| ~ 1e-13 measured; tolerance 1e-9 against the speed
+// scale c = 10). With the full pressure in the momentum equation (background_pressure = 0,
+// the old default; docs/NUMERICS.md) the same lattice is unstable: |v| passes 0.1 by
+// t = 0.3 (0.87 at t = 0.4, 0.99 at t = 1).
+TEST(Defaults, AreAFluidThatStaysAtRest) {
+  EXPECT_LT(max_speed_at_end("[time]\nt_end = 1.0\n"), 1e-9);
+  EXPECT_GT(max_speed_at_end("[time]\nt_end = 0.4\n[fluid]\nbackground_pressure = 0.0\n"), 0.1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The corpus: each file says what it attacks and which key must be named ("# expect-key:").
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+TEST(HostileScenes, EachIsRefusedAtItsKeyQuicklyAndBriefly) {
+  const fs::path dir = fs::path(SPH_SOURCE_DIR) / "tests" / "hostile-scenes";
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    ++count;
+    SCOPED_TRACE(entry.path().filename().string());
+    const std::string text = read_text(entry.path());
+    const auto tag = text.find("# expect-key: ");
+    ASSERT_NE(tag, std::string::npos) << "no '# expect-key:' line";
+    const auto start = tag + std::string("# expect-key: ").size();
+    std::string expected = text.substr(start, text.find('\n', start) - start);
+    if (expected == "-") expected.clear();
+    const auto began = std::chrono::steady_clock::now();
+    try {
+      sph::scene::load_scene(entry.path());
+      ADD_FAILURE() << "loaded";
+    } catch (const SceneError& error) {
+      EXPECT_EQ(error.key(), expected) << error.what();
+      EXPECT_EQ(std::string(error.what()).rfind(entry.path().string(), 0), 0u) << error.what();
+      EXPECT_LT(std::string(error.what()).size(), short_message) << error.what();
+    }
+    const std::chrono::duration<double> took = std::chrono::steady_clock::now() - began;
+    EXPECT_LT(took.count(), 5.0) << "seconds to refuse";
+  }
+  EXPECT_GE(count, 20);
+}
+
+}  // namespace
