@@ -96,8 +96,6 @@ class Expression {
   mu::Parser parser_;
 };
 
-/// A --set value as a TOML node: a TOML value where the text is one, else the text as a
-/// string. Keys that hold text take the raw text unless it is a quoted TOML string.
 /// A code point toml++ 3.3 (Debian 12's libtomlplusplus) cannot be given: wherever its parser
 /// asks whether a character is whitespace (between tokens, in quoted keys, after a
 /// line-ending backslash), is_non_ascii_horizontal_whitespace() reaches TOML_UNREACHABLE
@@ -179,6 +177,8 @@ std::string unsafe_message(char32_t c) {
          " inside a \"string\", or keep it to comments";
 }
 
+/// A --set value as a TOML node: a TOML value where the text is one, else the text as a
+/// string. Keys that hold text take the raw text unless it is a quoted TOML string.
 void insert_override_value(toml::table& table, const std::string& name, const std::string& value,
                            KeyKind kind) {
   const bool wants_text = kind == KeyKind::text || kind == KeyKind::expression;
