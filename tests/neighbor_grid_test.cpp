@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace sph {
@@ -295,6 +298,57 @@ TEST(NeighborGrid, RefusesBoxesNarrowerThanThreeCells) {
   d.height = 1.0;
   EXPECT_THROW(NeighborGrid(d, 0.2), std::invalid_argument);
   EXPECT_NO_THROW(NeighborGrid(d, 0.16));
+}
+
+// A smoothing length tiny against the box is refused before anything is allocated, with a
+// message naming it, instead of overflowing the int cell count (65536 x 65536 cells here:
+// 2^32, once a crash in the pair sweeps).
+TEST(NeighborGrid, RefusesMoreCellsThanTheBound) {
+  Domain d;  // the unit square, periodic
+  const double h = 0.0015258672648066345 * 0.01;
+  try {
+    NeighborGrid grid(d, 2.0 * h);
+    ADD_FAILURE() << "a grid of " << grid.cells_x() << " x " << grid.cells_y() << " was built";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("smoothing_length"), std::string::npos) << what;
+    EXPECT_NE(what.find("65536 x 65536"), std::string::npos) << what;
+    EXPECT_NE(what.find(std::to_string(kMaxGridCells)), std::string::npos) << what;
+  }
+  EXPECT_THROW(NeighborGrid(d, 1e-300), std::invalid_argument);  // no overflow for any ratio
+  d.width = 1e300;
+  d.periodic_x = false;
+  EXPECT_THROW(NeighborGrid(d, 1.0), std::invalid_argument);
+  // The largest square grid within the bound is built: 16384^2 = 2^28 cells.
+  Domain square;
+  square.width = square.height = 16384.0;
+  const NeighborGrid largest(square, 2.0);
+  EXPECT_EQ(std::int64_t{largest.cell_count()}, kMaxGridCells);
+  square.width = 16385.0;
+  EXPECT_THROW(NeighborGrid(square, 2.0), std::invalid_argument);
+}
+
+// A position far outside the grid lands in an edge cell (clamped before the conversion).
+TEST(NeighborGrid, FarPositionsLandInEdgeCells) {
+  Domain d;
+  d.periodic_x = d.periodic_y = false;
+  const NeighborGrid grid(d, 0.2);
+  EXPECT_EQ(grid.cell_of(-1e300, -1e300), 0);
+  EXPECT_EQ(grid.cell_of(1e300, 1e300), grid.cell_count() - 1);
+  EXPECT_EQ(grid.cell_of(1e300, -0.5), grid.cells_x() - 1);
+}
+
+// The one periodic wrap: values inside the period unchanged, others wrapped with
+// v - L floor(v / L), and a tiny negative value that rounds up to L becomes 0.
+TEST(NeighborGrid, WrapPeriodicKeepsInsideValuesAndWrapsOthers) {
+  EXPECT_EQ(wrap_periodic(0.25, 1.0), 0.25);
+  EXPECT_EQ(wrap_periodic(0.0, 3.0), 0.0);
+  EXPECT_EQ(wrap_periodic(std::nextafter(3.0, 0.0), 3.0), std::nextafter(3.0, 0.0));
+  EXPECT_EQ(wrap_periodic(3.0, 3.0), 0.0);
+  EXPECT_EQ(wrap_periodic(3.5, 3.0), 3.5 - 3.0 * std::floor(3.5 / 3.0));
+  EXPECT_EQ(wrap_periodic(-0.5, 3.0), -0.5 - 3.0 * std::floor(-0.5 / 3.0));
+  EXPECT_EQ(wrap_periodic(-1e-20, 3.0), 0.0);  // -1e-20 + 3 rounds to 3
+  EXPECT_EQ(wrap_periodic(7.25, 1.0), 0.25);
 }
 
 // The counting sort is stable: within a cell, indices ascend (determinism of sums).

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "kernel.hpp"
+#include "neighbor_grid.hpp"
 
 namespace sph {
 
@@ -89,12 +90,12 @@ Particles build_lattice(SimulationParams& sim, const LatticeParams& params,
         y += amplitude * unit(random);
         // Wrapped along a periodic axis, kept inside along a closed one.
         if (domain.periodic_x) {
-          x -= domain.width * std::floor(x / domain.width);
+          x = wrap_periodic(x, domain.width);
         } else {
           x = std::clamp(x, 0.0, domain.width);
         }
         if (domain.periodic_y) {
-          y -= domain.height * std::floor(y / domain.height);
+          y = wrap_periodic(y, domain.height);
         } else {
           y = std::clamp(y, 0.0, domain.height);
         }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -26,8 +27,20 @@ NeighborGrid::NeighborGrid(const Domain& domain, double support_radius, int subd
   }
   if (subdivision > kMaxSubdivision) throw std::invalid_argument("grid subdivision too large");
   const double cell_min = support_radius / subdivision;
-  cells_x_ = std::max(1, static_cast<int>(std::floor(domain.width / cell_min)));
-  cells_y_ = std::max(1, static_cast<int>(std::floor(domain.height / cell_min)));
+  // Counted in double (exact up to 2^53, and no overflow for any finite ratio) and checked
+  // before anything is converted or allocated.
+  const double along_x = std::max(1.0, std::floor(domain.width / cell_min));
+  const double along_y = std::max(1.0, std::floor(domain.height / cell_min));
+  if (!(along_x * along_y <= static_cast<double>(kMaxGridCells))) {
+    std::ostringstream what;
+    what.precision(6);
+    what << "smoothing_length " << support_radius / 2.0 << " gives " << along_x << " x " << along_y
+         << " neighbour cells (of size 2h / " << subdivision << ") in the " << domain.width << " x "
+         << domain.height << " box, more than " << kMaxGridCells;
+    throw std::invalid_argument(what.str());
+  }
+  cells_x_ = static_cast<int>(along_x);
+  cells_y_ = static_cast<int>(along_y);
   inv_cell_w_ = cells_x_ / domain.width;
   inv_cell_h_ = cells_y_ / domain.height;
   cell_start_.assign(static_cast<std::size_t>(cell_count()) + 1, 0);
@@ -110,8 +123,9 @@ Stencil NeighborGrid::forward_stencil(std::uint32_t cell) const {
 int NeighborGrid::cell_of(double x, double y) const {
   // Clamp guards positions that round onto the far edge (x == width after a wrap, a wall
   // particle on the edge of a closed axis).
-  const int cx = std::clamp(static_cast<int>(x * inv_cell_w_), 0, cells_x_ - 1);
-  const int cy = std::clamp(static_cast<int>(y * inv_cell_h_), 0, cells_y_ - 1);
+  // Clamped before the conversion, so that a position far outside cannot overflow the int.
+  const int cx = static_cast<int>(std::clamp(x * inv_cell_w_, 0.0, cells_x_ - 1.0));
+  const int cy = static_cast<int>(std::clamp(y * inv_cell_h_, 0.0, cells_y_ - 1.0));
   return cy * cells_x_ + cx;
 }
 

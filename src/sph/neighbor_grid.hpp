@@ -13,6 +13,7 @@
 /// plain subtraction of the segment's shift: no per-pair branch.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,19 @@ namespace sph {
 
 /// The largest grid subdivision (cells of support_radius / s, a (2s+1)^2 stencil).
 inline constexpr int kMaxSubdivision = 4;
+
+/// The most cells a grid may have (a cell count computed from input, checked before any
+/// allocation: each cell costs a few words, and cell indices are 32-bit).
+inline constexpr std::int64_t kMaxGridCells = std::int64_t{1} << 28;
+
+/// `v` wrapped into [0, length) along a periodic axis of length `length`: v - length
+/// floor(v / length) where v lies outside (a v inside is returned as it is), and 0 where that
+/// rounds a tiny negative v up to exactly `length`. The one periodic wrap of the code: the
+/// fluid at every evaluation, wall particles and wall points, jittered lattice sites.
+inline double wrap_periodic(double v, double length) {
+  if (v < 0.0 || v >= length) v -= length * std::floor(v / length);
+  return v >= length ? 0.0 : v;
+}
 
 /// Minimum-image separation along one periodic axis of length `length`
 /// (|d| < length on entry, |result| <= length / 2). Exactly antisymmetric in floating
@@ -69,8 +83,9 @@ class NeighborGrid {
   /// Grid of floor(width / (support_radius / subdivision)) cells along x (at least one),
   /// likewise y. Throws std::invalid_argument when a periodic axis has fewer than 3
   /// support-radius cells (the box must be at least 3 support radii wide there: METHOD.md
-  /// "Periodic boundaries"). Two grids built with the same arguments have the same cells
-  /// and stencils, so a stencil of one indexes the other (forces.cpp's wall sweep).
+  /// "Periodic boundaries"), or when the grid would have more than kMaxGridCells cells (a
+  /// smoothing length tiny against the box). Two grids built with the same arguments have
+  /// the same cells and stencils, so a stencil of one indexes the other (forces.cpp's wall sweep).
   NeighborGrid(const Domain& domain, double support_radius, int subdivision = 2);
 
   /// Sorts particle indices [0, n) by cell. Positions must lie in the box (a position just
@@ -80,6 +95,7 @@ class NeighborGrid {
 
   int cells_x() const { return cells_x_; }
   int cells_y() const { return cells_y_; }
+  /// At most kMaxGridCells, so it fits an int.
   int cell_count() const { return cells_x_ * cells_y_; }
   int cell_of(double x, double y) const;
 

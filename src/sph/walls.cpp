@@ -38,8 +38,7 @@ long intervals(double length, double spacing) {
 WallPoint into_box(WallPoint p, const Domain& d) {
   auto axis = [](double& v, double length, bool periodic, const char* name) {
     if (periodic) {
-      v -= length * std::floor(v / length);
-      if (v >= length) v = 0.0;
+      v = wrap_periodic(v, length);
     } else if (v < 0.0 || v > length) {
       throw std::invalid_argument(std::string("wall point at ") + name + " = " + std::to_string(v) +
                                   " lies outside the box [0, " + std::to_string(length) + "]");
