@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "core_fixtures.hpp"
 
@@ -93,6 +96,57 @@ TEST(SimulationState, InconsistentStatesAreRefused) {
   refused([](SimulationState& b) { b.time = -1.0; });
   refused([](SimulationState& b) { b.particles = Particles(); });
   EXPECT_NO_THROW(Simulation(s.params, good));
+}
+
+// A smoothing length tiny against the box (a crafted checkpoint's, or a scene's) is refused
+// with a message naming it, before the grid is allocated: 65536^2 cells would overflow.
+TEST(SimulationState, SmoothingLengthGivingTooManyCellsIsRefused) {
+  testing::State s = viscous_state(Integrator::leapfrog, DensityMethod::summation);
+  const SimulationState good = Simulation(s.params, s.particles).state();
+  s.params.smoothing_length = 0.0015258672648066345 * 0.01;
+  for (int restored = 0; restored < 2; ++restored) {
+    try {
+      if (restored) {
+        Simulation(s.params, good);
+      } else {
+        Simulation(s.params, s.particles);
+      }
+      ADD_FAILURE() << "accepted, restored " << restored;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("smoothing_length"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// kParticleFields lists every array of Particles once: resize() reaches each, permute()
+// reorders each, and the struct holds no array the list misses.
+TEST(SimulationState, ParticleFieldsListEveryArrayOnce) {
+  int fields = 0;
+  for_each_particle_field([&](const auto&) { ++fields; });
+  EXPECT_EQ(sizeof(Particles), static_cast<std::size_t>(fields) * sizeof(std::vector<double>));
+  Particles p;
+  p.resize(3);
+  std::set<const void*> arrays;
+  for_each_particle_field([&](const auto& field) {
+    auto& values = p.*field.member;
+    EXPECT_EQ(values.size(), 3u) << field.name;
+    arrays.insert(&values);
+    for (std::size_t i = 0; i < 3; ++i)
+      values[i] = static_cast<typename std::decay_t<decltype(values)>::value_type>(i);
+  });
+  EXPECT_EQ(arrays.size(), static_cast<std::size_t>(fields));
+  p.permute({2, 0, 1});
+  for_each_particle_field([&](const auto& field) {
+    const auto& values = p.*field.member;
+    EXPECT_EQ(static_cast<int>(values[0]), 2) << field.name;
+    EXPECT_EQ(static_cast<int>(values[1]), 0) << field.name;
+  });
+  // The step-to-step state a sort carries along, and what an evaluation recomputes.
+  std::string kept;
+  for_each_particle_field([&](const auto& field) {
+    if (field.evaluation == FieldEvaluation::keeps) kept.append(field.name).append(" ");
+  });
+  EXPECT_EQ(kept, "x y vx vy mass kind id ");
 }
 
 }  // namespace

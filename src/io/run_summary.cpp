@@ -84,8 +84,10 @@ void write_run_summary(const std::filesystem::path& path, const RunSummary& s) {
     << "  \"momentum_conserved\": " << boolean(s.momentum_conserved) << ",\n"
     << "  \"momentum_note\": " << json_string(s.momentum_note) << ",\n"
     << "  \"fps\": " << number(s.fps) << ",\n"
-    << "  \"frames\": " << s.frames << ",\n"
-    << "  \"active_terms\": {\"pressure\": " << boolean(s.terms.pressure)
+    << "  \"frames\": " << s.frames
+    << ",\n"
+    // Every run has the pressure term: run.json keeps the constant.
+    << "  \"active_terms\": {\"pressure\": true"
     << ", \"artificial_viscosity\": " << boolean(s.terms.artificial_viscosity)
     << ", \"continuity_density\": " << boolean(s.terms.continuity_density)
     << ", \"adaptive_time_step\": " << boolean(s.terms.adaptive_time_step)

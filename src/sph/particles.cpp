@@ -7,29 +7,20 @@
 namespace sph {
 
 void Particles::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &mass, &density, &pressure, &density_rate}) {
-    v->resize(n, 0.0);
-  }
-  id.resize(n, 0);
-  kind.resize(n, ParticleKind::fluid);
+  for_each_particle_field([&](const auto& field) {
+    using T = typename std::decay_t<decltype(field)>::Element;
+    (this->*field.member).resize(n, T{});
+  });
 }
-
-namespace {
-template <class T>
-void permute_array(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
-  std::vector<T> reordered(values.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    reordered[k] = values[order[k]];
-  values.swap(reordered);
-}
-}  // namespace
 
 void Particles::permute(const std::vector<std::uint32_t>& order) {
-  for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &mass, &density, &pressure, &density_rate}) {
-    permute_array(*v, order);
-  }
-  permute_array(id, order);
-  permute_array(kind, order);
+  for_each_particle_field([&](const auto& field) {
+    auto& values = this->*field.member;
+    std::decay_t<decltype(values)> reordered(values.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      reordered[k] = values[order[k]];
+    values.swap(reordered);
+  });
 }
 
 template <class T>
@@ -57,21 +48,21 @@ template void permute_prefix(std::vector<ParticleKind>&, const std::vector<std::
 
 void Particles::permute_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch,
                                int threads) {
-  for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &mass, &density, &pressure, &density_rate}) {
-    sph::permute_prefix(*v, order, scratch.real, threads);
-  }
-  sph::permute_prefix(id, order, scratch.index, threads);
-  sph::permute_prefix(kind, order, scratch.kind, threads);
+  for_each_particle_field([&](const auto& field) {
+    using T = typename std::decay_t<decltype(field)>::Element;
+    sph::permute_prefix(this->*field.member, order, scratch.buffer<T>(), threads);
+  });
 }
 
 void Particles::permute_state_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch,
                                      int threads, bool density_is_state) {
-  for (auto* v : {&x, &y, &vx, &vy, &mass}) {
-    sph::permute_prefix(*v, order, scratch.real, threads);
-  }
-  if (density_is_state) sph::permute_prefix(density, order, scratch.real, threads);
-  sph::permute_prefix(id, order, scratch.index, threads);
-  sph::permute_prefix(kind, order, scratch.kind, threads);
+  for_each_particle_field([&](const auto& field) {
+    using T = typename std::decay_t<decltype(field)>::Element;
+    const bool state =
+        field.evaluation == FieldEvaluation::keeps ||
+        (density_is_state && field.evaluation == FieldEvaluation::overwrites_with_summation);
+    if (state) sph::permute_prefix(this->*field.member, order, scratch.buffer<T>(), threads);
+  });
 }
 
 }  // namespace sph

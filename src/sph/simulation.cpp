@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "forces.hpp"
 #include "neighbor_grid.hpp"
@@ -113,21 +114,21 @@ void check_state(const SimulationState& s) {
   };
   const Particles& q = s.particles;
   const std::size_t n = q.size();
-  for (const std::size_t size :
-       {q.y.size(), q.vx.size(), q.vy.size(), q.ax.size(), q.ay.size(), q.mass.size(),
-        q.density.size(), q.pressure.size(), q.density_rate.size(), q.id.size(), q.kind.size()}) {
-    if (size != n) fail("particle arrays of different lengths");
-  }
+  for_each_particle_field([&](const auto& field) {
+    const auto& values = q.*field.member;
+    if (values.size() != n) fail("particle arrays of different lengths");
+    if constexpr (std::is_same_v<typename std::decay_t<decltype(field)>::Element, double>) {
+      if (!std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); })) {
+        fail(std::string("non-finite particle field ") + field.name);
+      }
+    }
+  });
   std::vector<bool> seen(n, false);
   for (std::size_t i = 0; i < n; ++i) {
     if (q.id[i] >= n || seen[q.id[i]]) fail("particle ids are not a permutation");
     seen[q.id[i]] = true;
     if (q.kind[i] != ParticleKind::fluid && q.kind[i] != ParticleKind::wall) {
       fail("unknown particle kind");
-    }
-    for (const double v : {q.x[i], q.y[i], q.vx[i], q.vy[i], q.ax[i], q.ay[i], q.mass[i],
-                           q.density[i], q.pressure[i], q.density_rate[i]}) {
-      if (!std::isfinite(v)) fail("non-finite particle field");
     }
   }
   if (!(s.time >= 0.0) || !std::isfinite(s.time) || !(s.last_dt >= 0.0) ||
@@ -145,7 +146,7 @@ void check_state(const SimulationState& s) {
 
 struct Simulation::Impl {
   SimulationParams params;
-  Particles particles;
+  SimulationState state;  ///< everything carried from step to step (the particles first)
   int threads;  ///< every parallel loop's thread count: threads_for(params, particles.size())
   ForceModel model;
   ForceEvaluator evaluator;
@@ -155,24 +156,16 @@ struct Simulation::Impl {
   // State at the start of a multi-stage step.
   std::vector<double> x0, y0, vx0, vy0, density0, ax0, ay0, density_rate0;
 
-  double time = 0.0;
-  std::int64_t steps = 0;
-  double last_dt = 0.0;
-  double dissipated = 0.0;
-  double heating_rate = 0.0;  ///< dE_visc/dt at the current state
-  std::int64_t evaluations = 0;
-  std::int64_t last_violations = 0;
-  std::int64_t violation_steps = 0;
   std::string divergence;
   std::size_t fluid = 0;       ///< particles [0, fluid) are fluid, the rest walls
   Particles::Scratch scratch;  ///< buffers for sorting the arrays by cell
 
-  /// The model and grid for `p`, with `initial` as they are: nothing evaluated.
+  /// The model and grid for `p`, with `initial` as it is: nothing evaluated.
   struct Bare {};
-  Impl(const SimulationParams& p, Particles initial, Bare)
+  Impl(const SimulationParams& p, SimulationState initial, Bare)
       : params(p),
-        particles(std::move(initial)),
-        threads(threads_for(p, particles.size())),
+        state(std::move(initial)),
+        threads(threads_for(p, state.particles.size())),
         model{p.domain,
               CubicSpline(p.smoothing_length),
               EquationOfStateModel(p.fluid),
@@ -192,18 +185,10 @@ struct Simulation::Impl {
   /// Restored: the state's counters and arrays, the derived fields (density, pressure,
   /// accelerations) taken as saved rather than re-evaluated, so nothing is recomputed in
   /// a different order.
-  Impl(const SimulationParams& p, SimulationState s) : Impl(p, std::move(s.particles), Bare{}) {
-    time = s.time;
-    steps = s.steps;
-    last_dt = s.last_dt;
-    dissipated = s.dissipated_energy;
-    heating_rate = s.heating_rate;
-    evaluations = s.force_evaluations;
-    last_violations = s.last_force_violations;
-    violation_steps = s.steps_with_violations;
-  }
+  Impl(const SimulationParams& p, SimulationState s) : Impl(p, std::move(s), Bare{}) {}
 
-  Impl(const SimulationParams& p, Particles initial) : Impl(p, std::move(initial), Bare{}) {
+  Impl(const SimulationParams& p, Particles initial)
+      : Impl(p, SimulationState{.particles = std::move(initial)}, Bare{}) {
     wrap_positions();
     if (params.fluid.density == DensityMethod::continuity) {
       // The continuity equation needs an initial density (FluidParams::initial_density).
@@ -215,11 +200,11 @@ struct Simulation::Impl {
           build_grid_and_sort();
           ForceEvaluator first(summation);
           first.copy_walls_from(evaluator);
-          first.evaluate(particles, grid);
+          first.evaluate(state.particles, grid);
           break;
         }
         case InitialDensity::rest:
-          std::fill_n(particles.density.begin(), fluid, params.fluid.rest_density);
+          std::fill_n(state.particles.density.begin(), fluid, params.fluid.rest_density);
           break;
         case InitialDensity::hydrostatic:
           hydrostatic_density();
@@ -232,32 +217,31 @@ struct Simulation::Impl {
   /// Fluid particles first, then the fixed walls (a stable partition: the identity for a
   /// state this class exported). The walls are put at rest and handed to the evaluator.
   void setup_walls() {
-    const std::size_t n = particles.size();
+    const std::size_t n = state.particles.size();
     std::vector<std::uint32_t> by_kind;
     by_kind.reserve(n);
     for (const ParticleKind wanted : {ParticleKind::fluid, ParticleKind::wall}) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (particles.kind[i] == wanted) by_kind.push_back(static_cast<std::uint32_t>(i));
+        if (state.particles.kind[i] == wanted) by_kind.push_back(static_cast<std::uint32_t>(i));
       }
     }
     fluid = static_cast<std::size_t>(
-        std::count(particles.kind.begin(), particles.kind.end(), ParticleKind::fluid));
+        std::count(state.particles.kind.begin(), state.particles.kind.end(), ParticleKind::fluid));
     bool identity = true;
     for (std::size_t k = 0; k < n && identity; ++k)
       identity = by_kind[k] == k;
-    if (!identity) particles.permute(by_kind);
+    if (!identity) state.particles.permute(by_kind);
     const double w = params.domain.width, hgt = params.domain.height;
     for (std::size_t i = fluid; i < n; ++i) {
       // Wall particles never move (METHOD.md "Momentum": they only exert F_ij).
-      particles.vx[i] = particles.vy[i] = particles.ax[i] = particles.ay[i] = 0.0;
-      particles.density_rate[i] = 0.0;
-      if (params.domain.periodic_x) particles.x[i] -= w * std::floor(particles.x[i] / w);
-      if (params.domain.periodic_y) particles.y[i] -= hgt * std::floor(particles.y[i] / hgt);
-      if (particles.x[i] >= w && params.domain.periodic_x) particles.x[i] = 0.0;
-      if (particles.y[i] >= hgt && params.domain.periodic_y) particles.y[i] = 0.0;
+      state.particles.vx[i] = state.particles.vy[i] = state.particles.ax[i] =
+          state.particles.ay[i] = 0.0;
+      state.particles.density_rate[i] = 0.0;
+      if (params.domain.periodic_x) state.particles.x[i] = wrap_periodic(state.particles.x[i], w);
+      if (params.domain.periodic_y) state.particles.y[i] = wrap_periodic(state.particles.y[i], hgt);
     }
-    evaluator.set_walls(particles.x.data() + fluid, particles.y.data() + fluid,
-                        particles.mass.data() + fluid, n - fluid);
+    evaluator.set_walls(state.particles.x.data() + fluid, state.particles.y.data() + fluid,
+                        state.particles.mass.data() + fluid, n - fluid);
   }
 
   /// InitialDensity::hydrostatic: p(rho_i) - p(rho0) = rho0 |g| d_i, d_i the depth below
@@ -268,12 +252,12 @@ struct Simulation::Impl {
     const FluidParams& f = params.fluid;
     const double g = std::hypot(f.gravity_x, f.gravity_y);
     if (g == 0.0) {
-      std::fill_n(particles.density.begin(), fluid, f.rest_density);
+      std::fill_n(state.particles.density.begin(), fluid, f.rest_density);
       return;
     }
     // Height against gravity: s = -g_hat . r.
     auto height = [&](std::size_t i) {
-      return -(f.gravity_x * particles.x[i] + f.gravity_y * particles.y[i]) / g;
+      return -(f.gravity_x * state.particles.x[i] + f.gravity_y * state.particles.y[i]) / g;
     };
     double top = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < fluid; ++i)
@@ -282,9 +266,9 @@ struct Simulation::Impl {
     const double p0 = f.rest_density * c2 / f.gamma;  // (S-16) p0 = rho0 c0^2 / gamma
     for (std::size_t i = 0; i < fluid; ++i) {
       const double rise = f.rest_density * g * (top - height(i));
-      particles.density[i] = f.eos == EquationOfState::isothermal
-                                 ? f.rest_density + f.gamma * rise / c2
-                                 : f.rest_density * std::pow(1.0 + rise / p0, 1.0 / f.gamma);
+      state.particles.density[i] = f.eos == EquationOfState::isothermal
+                                       ? f.rest_density + f.gamma * rise / c2
+                                       : f.rest_density * std::pow(1.0 + rise / p0, 1.0 / f.gamma);
     }
   }
 
@@ -295,14 +279,11 @@ struct Simulation::Impl {
   void wrap_positions() {
     const double w = params.domain.width, hgt = params.domain.height;
     const bool wrap_x = params.domain.periodic_x, wrap_y = params.domain.periodic_y;
-    double* x = particles.x.data();
-    double* y = particles.y.data();
+    double* x = state.particles.x.data();
+    double* y = state.particles.y.data();
     for_each_index(fluid, threads, [&](std::size_t i) {
-      if (wrap_x && (x[i] < 0.0 || x[i] >= w)) x[i] -= w * std::floor(x[i] / w);
-      if (wrap_y && (y[i] < 0.0 || y[i] >= hgt)) y[i] -= hgt * std::floor(y[i] / hgt);
-      // floor can round a tiny negative value up to exactly the box size.
-      if (wrap_x && x[i] >= w) x[i] = 0.0;
-      if (wrap_y && y[i] >= hgt) y[i] = 0.0;
+      if (wrap_x) x[i] = wrap_periodic(x[i], w);
+      if (wrap_y) y[i] = wrap_periodic(y[i], hgt);
     });
   }
 
@@ -315,12 +296,12 @@ struct Simulation::Impl {
   /// accelerations); else only what the evaluation that follows does not recompute
   /// (Particles::permute_state_prefix).
   void build_grid_and_sort(bool everything = false) {
-    grid.build(particles.x.data(), particles.y.data(), fluid, threads);
+    grid.build(state.particles.x.data(), state.particles.y.data(), fluid, threads);
     const auto& order = grid.sorted();
     if (everything) {
-      particles.permute_prefix(order, scratch, threads);
+      state.particles.permute_prefix(order, scratch, threads);
     } else {
-      particles.permute_state_prefix(order, scratch, threads, continuity());
+      state.particles.permute_state_prefix(order, scratch, threads, continuity());
     }
     for (auto* v : {&x0, &y0, &vx0, &vy0, &density0, &ax0, &ay0, &density_rate0}) {
       permute_prefix(*v, order, scratch.real, threads);
@@ -333,8 +314,8 @@ struct Simulation::Impl {
     build_grid_and_sort();
     // Summation density is recomputed at every evaluation; continuity density only
     // updates the pressure.
-    heating_rate = evaluator.evaluate(particles, grid);
-    ++evaluations;
+    state.heating_rate = evaluator.evaluate(state.particles, grid);
+    ++state.force_evaluations;
   }
 
   /// Particle shifting (ShiftingParams) at a step's new positions, before the evaluation
@@ -346,14 +327,14 @@ struct Simulation::Impl {
     if (!params.shifting.active()) return;
     wrap_positions();
     build_grid_and_sort(/*everything=*/true);
-    shifter.apply(particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
+    shifter.apply(state.particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
                   half_step_too ? vy0.data() : nullptr);
   }
 
   double courant_dt() const {
     // (S-25) Courant: dt = C h / c.
     const double dt = params.time.cfl * params.smoothing_length / params.fluid.sound_speed;
-    if (fluid == particles.size()) return dt;
+    if (fluid == state.particles.size()) return dt;
     // The wall's own Courant bound: a fluid particle in one wall particle's field
     // oscillates about r0 with omega^2 = phi''(r0) = (p1 - p2) D / r0^2 (WallForceLaw);
     // dt <= C / omega keeps 2 pi / C steps per period (25 at C = 0.25).
@@ -363,9 +344,9 @@ struct Simulation::Impl {
 
   double max_acceleration() const {
     double max_a2 = 0.0;
-    const auto n = static_cast<std::int64_t>(particles.size());
-    const double* ax = particles.ax.data();
-    const double* ay = particles.ay.data();
+    const auto n = static_cast<std::int64_t>(state.particles.size());
+    const double* ax = state.particles.ax.data();
+    const double* ay = state.particles.ay.data();
 #pragma omp parallel for reduction(max : max_a2) schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
       max_a2 = std::max(max_a2, ax[i] * ax[i] + ay[i] * ay[i]);
@@ -381,7 +362,7 @@ struct Simulation::Impl {
         dt = std::min(dt, params.time.force_factor * std::sqrt(params.smoothing_length / a));
       }
     }
-    const double remaining = params.time.t_end - time;
+    const double remaining = params.time.t_end - state.time;
     if (remaining > 0.0 && dt > remaining) dt = remaining;
     return dt;
   }
@@ -392,9 +373,9 @@ struct Simulation::Impl {
     const double bound = params.time.force_factor / dt;
     // The relative margin keeps the particle that set an adaptive dt from counting itself.
     const double limit2 = std::pow(params.smoothing_length * bound * bound, 2) * (1.0 + 1e-9);
-    const auto n = static_cast<std::int64_t>(particles.size());
-    const double* ax = particles.ax.data();
-    const double* ay = particles.ay.data();
+    const auto n = static_cast<std::int64_t>(state.particles.size());
+    const double* ax = state.particles.ax.data();
+    const double* ay = state.particles.ay.data();
     std::int64_t count = 0;
 #pragma omp parallel for reduction(+ : count) schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
@@ -403,22 +384,22 @@ struct Simulation::Impl {
   }
 
   void save_start() {
-    x0 = particles.x;
-    y0 = particles.y;
-    vx0 = particles.vx;
-    vy0 = particles.vy;
-    ax0 = particles.ax;
-    ay0 = particles.ay;
+    x0 = state.particles.x;
+    y0 = state.particles.y;
+    vx0 = state.particles.vx;
+    vy0 = state.particles.vy;
+    ax0 = state.particles.ax;
+    ay0 = state.particles.ay;
     if (continuity()) {
-      density0 = particles.density;
-      density_rate0 = particles.density_rate;
+      density0 = state.particles.density;
+      density_rate0 = state.particles.density_rate;
     }
   }
 
   /// (S-23a,b) explicit Euler: v+ = v + a dt, r+ = r + v dt (first order).
   void step_euler(double dt) {
-    auto& p = particles;
-    const double heat_start = heating_rate;
+    auto& p = state.particles;
+    const double heat_start = state.heating_rate;
     const bool rate = continuity();
     for_each_index(fluid, threads, [&](std::size_t i) {
       p.x[i] += p.vx[i] * dt;
@@ -427,15 +408,15 @@ struct Simulation::Impl {
       p.vy[i] += p.ay[i] * dt;
       if (rate) p.density[i] += p.density_rate[i] * dt;
     });
-    dissipated += heat_start * dt;
+    state.dissipated_energy += heat_start * dt;
     shift(dt);
     evaluate();
   }
 
   /// (S-23c,d) modified Euler: v+ = v + a dt, r+ = r + (v + v+)/2 dt.
   void step_modified_euler(double dt) {
-    auto& p = particles;
-    const double heat_start = heating_rate;
+    auto& p = state.particles;
+    const double heat_start = state.heating_rate;
     const bool rate = continuity();
     for_each_index(fluid, threads, [&](std::size_t i) {
       const double vx_new = p.vx[i] + p.ax[i] * dt;
@@ -446,7 +427,7 @@ struct Simulation::Impl {
       p.vy[i] = vy_new;
       if (rate) p.density[i] += p.density_rate[i] * dt;
     });
-    dissipated += heat_start * dt;
+    state.dissipated_energy += heat_start * dt;
     shift(dt);
     evaluate();
   }
@@ -456,7 +437,7 @@ struct Simulation::Impl {
   /// we take r(n+1) = r + (v(n) + v(n+1))/2 dt, the corrected midpoint velocity, which
   /// keeps the scheme second order. Two force evaluations per step.
   void step_predictor_corrector(double dt) {
-    auto& p = particles;
+    auto& p = state.particles;
     save_start();
     const bool rate = continuity();
     for_each_index(fluid, threads, [&](std::size_t i) {
@@ -468,7 +449,7 @@ struct Simulation::Impl {
       if (rate) p.density[i] = density0[i] + 0.5 * density_rate0[i] * dt;
     });
     evaluate();  // a(n+1/2)
-    const double heat_mid = heating_rate;
+    const double heat_mid = state.heating_rate;
     for_each_index(fluid, threads, [&](std::size_t i) {
       const double vx_new = vx0[i] + p.ax[i] * dt;
       const double vy_new = vy0[i] + p.ay[i] * dt;
@@ -478,7 +459,7 @@ struct Simulation::Impl {
       p.vy[i] = vy_new;
       if (rate) p.density[i] = density0[i] + p.density_rate[i] * dt;
     });
-    dissipated += heat_mid * dt;
+    state.dissipated_energy += heat_mid * dt;
     shift(dt);
     evaluate();  // a(n+1), the next step's start
   }
@@ -487,9 +468,9 @@ struct Simulation::Impl {
   /// The evaluation at r(n+1) uses the predicted velocity v(n+1/2) + a(n) dt/2 (and, for
   /// continuity density, the predicted rho(n+1)) for the velocity-dependent terms.
   void step_leapfrog(double dt) {
-    auto& p = particles;
+    auto& p = state.particles;
     const double half = 0.5 * dt;
-    const double heat_start = heating_rate;
+    const double heat_start = state.heating_rate;
     const std::size_t n = fluid;  // wall particles never move
     if (!evaluator.reads_velocity()) {
       // Forces of the positions alone: v(n+1/2) can stay in v during the evaluation
@@ -506,7 +487,7 @@ struct Simulation::Impl {
         p.vx[i] += p.ax[i] * half;  // kick
         p.vy[i] += p.ay[i] * half;
       });
-      dissipated += 0.5 * (heat_start + heating_rate) * dt;
+      state.dissipated_energy += 0.5 * (heat_start + state.heating_rate) * dt;
       return;
     }
     vx0.resize(n);  // v(n+1/2)
@@ -545,7 +526,7 @@ struct Simulation::Impl {
       }
     });
     // Trapezoidal heating, consistent with the two half kicks.
-    dissipated += 0.5 * (heat_start + heating_rate) * dt;
+    state.dissipated_energy += 0.5 * (heat_start + state.heating_rate) * dt;
   }
 
   /// Non-finite values, or a density outside its band, end the run.
@@ -553,7 +534,7 @@ struct Simulation::Impl {
     const double rho0 = params.fluid.rest_density;
     const double low = rho0 * (1.0 - params.divergence.max_density_deviation);
     const double high = rho0 * (1.0 + params.divergence.max_density_deviation);
-    const auto& p = particles;
+    const auto& p = state.particles;
     const double w = params.domain.width, hgt = params.domain.height;
     const bool closed_x = !params.domain.periodic_x, closed_y = !params.domain.periodic_y;
     // x * 0 is 0 for a finite x and NaN for an infinite or NaN one: branch-free, so the
@@ -591,7 +572,7 @@ struct Simulation::Impl {
       const auto i = static_cast<std::size_t>(first);
       std::ostringstream why;
       why.precision(6);
-      why << "step " << steps << ", t = " << time << ": ";
+      why << "step " << state.steps << ", t = " << state.time << ": ";
       if (!finite(i)) {
         why << "non-finite state at particle " << p.id[i];
       } else if (outside(i)) {
@@ -625,8 +606,8 @@ StepStatus Simulation::step() {
   Impl& s = *impl_;
   if (!s.divergence.empty()) return StepStatus::diverged;
   const double dt = s.choose_dt();
-  s.last_violations = s.count_violations(dt);
-  if (s.last_violations > 0) ++s.violation_steps;
+  s.state.last_force_violations = s.count_violations(dt);
+  if (s.state.last_force_violations > 0) ++s.state.steps_with_violations;
   switch (s.params.time.integrator) {
     case Integrator::euler:
       s.step_euler(dt);
@@ -641,41 +622,41 @@ StepStatus Simulation::step() {
       s.step_leapfrog(dt);
       break;
   }
-  s.time += dt;
-  s.last_dt = dt;
-  ++s.steps;
+  s.state.time += dt;
+  s.state.last_dt = dt;
+  ++s.state.steps;
   return s.check_divergence() ? StepStatus::diverged : StepStatus::ok;
 }
 
 const Particles& Simulation::particles() const {
-  return impl_->particles;
+  return impl_->state.particles;
 }
 const SimulationParams& Simulation::params() const {
   return impl_->params;
 }
 double Simulation::time() const {
-  return impl_->time;
+  return impl_->state.time;
 }
 std::int64_t Simulation::step_count() const {
-  return impl_->steps;
+  return impl_->state.steps;
 }
 double Simulation::last_dt() const {
-  return impl_->last_dt;
+  return impl_->state.last_dt;
 }
 double Simulation::next_dt() const {
   return impl_->choose_dt();
 }
 double Simulation::dissipated_energy() const {
-  return impl_->dissipated;
+  return impl_->state.dissipated_energy;
 }
 std::int64_t Simulation::force_evaluations() const {
-  return impl_->evaluations;
+  return impl_->state.force_evaluations;
 }
 std::int64_t Simulation::last_force_violations() const {
-  return impl_->last_violations;
+  return impl_->state.last_force_violations;
 }
 std::int64_t Simulation::steps_with_violations() const {
-  return impl_->violation_steps;
+  return impl_->state.steps_with_violations;
 }
 const std::string& Simulation::divergence_reason() const {
   return impl_->divergence;
@@ -690,36 +671,25 @@ ActiveTerms Simulation::active_terms() const {
   terms.artificial_viscosity = impl_->params.fluid.viscosity.active();
   terms.continuity_density = impl_->continuity();
   terms.adaptive_time_step = impl_->params.time.adaptive;
-  terms.walls = impl_->fluid < impl_->particles.size();
+  terms.walls = impl_->fluid < impl_->state.particles.size();
   terms.gravity = impl_->params.fluid.has_gravity();
   terms.particle_shifting = impl_->params.shifting.active();
   return terms;
 }
 
 SimulationState Simulation::state() const {
-  const Impl& s = *impl_;
-  SimulationState out;
-  out.particles = s.particles;
-  out.time = s.time;
-  out.steps = s.steps;
-  out.last_dt = s.last_dt;
-  out.dissipated_energy = s.dissipated;
-  out.heating_rate = s.heating_rate;
-  out.force_evaluations = s.evaluations;
-  out.last_force_violations = s.last_violations;
-  out.steps_with_violations = s.violation_steps;
-  return out;
+  return impl_->state;
 }
 
 Diagnostics Simulation::diagnostics() const {
   Diagnostics d;
-  d.step = impl_->steps;
-  d.time = impl_->time;
-  d.dt = impl_->last_dt;
-  d.dissipated_energy = impl_->dissipated;
-  d.dt_force_violations = impl_->last_violations;
-  d.wall_energy = impl_->evaluator.wall_energy(impl_->particles, impl_->fluid);
-  measure(impl_->particles, impl_->params.fluid, d, impl_->threads);
+  d.step = impl_->state.steps;
+  d.time = impl_->state.time;
+  d.dt = impl_->state.last_dt;
+  d.dissipated_energy = impl_->state.dissipated_energy;
+  d.dt_force_violations = impl_->state.last_force_violations;
+  d.wall_energy = impl_->evaluator.wall_energy(impl_->state.particles, impl_->fluid);
+  measure(impl_->state.particles, impl_->params.fluid, d, impl_->threads);
   return d;
 }
 

@@ -15,9 +15,8 @@ namespace sph {
 
 enum class StepStatus { ok, diverged };
 
-/// Which physics terms a run uses (for run.json).
+/// Which optional physics terms a run uses (for run.json); the pressure term is always on.
 struct ActiveTerms {
-  bool pressure = true;
   bool artificial_viscosity = false;
   bool continuity_density = false;
   bool adaptive_time_step = false;
