@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <system_error>
+#include <type_traits>
 
 #include "io_error.hpp"
 
@@ -56,39 +57,101 @@ fs::path vtk_path(const fs::path& dir, std::int64_t step) {
   return dir / vtk_relative_name(step);
 }
 
+namespace {
+
+template <class T>
+const char* vtk_type() {
+  if constexpr (std::is_same_v<T, double>) {
+    return "Float64";
+  } else if constexpr (std::is_same_v<T, std::uint32_t>) {
+    return "UInt32";
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
+    return "Int64";
+  } else {
+    static_assert(std::is_same_v<T, ParticleKind>);  // written as its uint8 value
+    return "UInt8";
+  }
+}
+
+std::string array_line(const char* type, const char* name, int components, std::uint64_t offset) {
+  std::string line = "        <DataArray type=\"";
+  line.append(type).append("\" Name=\"").append(name).append("\"");
+  if (components > 1) line.append(" NumberOfComponents=\"").append(std::to_string(components));
+  if (components > 1) line.append("\"");
+  line.append(" format=\"appended\" offset=\"").append(std::to_string(offset)).append("\"/>\n");
+  return line;
+}
+
+/// The particles' arrays in id order, as kParticleFields says VTK shows them: the point
+/// data (scalars, and vectors (x, y, 0) from component pairs) into `point_data`, the points
+/// (x, y, 0) into `points`, their blocks appended to `data` in that order.
+struct VtkArrays {
+  const Particles& p;
+  const std::vector<std::size_t>& by_id;
+  AppendedData& data;
+  std::string point_data, points;
+  std::vector<double> pending_x;  ///< the x component of the vector being assembled
+
+  template <class T>
+  std::vector<T> in_id_order(const std::vector<T>& values) const {
+    std::vector<T> out(by_id.size());
+    for (std::size_t k = 0; k < by_id.size(); ++k)
+      out[k] = values[by_id[k]];
+    return out;
+  }
+
+  template <class Field>
+  void operator()(const Field& field) {
+    const auto& values = p.*field.member;
+    switch (field.vtk) {
+      case VtkShown::no:
+        return;
+      case VtkShown::scalar:
+        point_data.append(array_line(vtk_type<typename Field::Element>(), field.vtk_name, 1,
+                                     data.add(in_id_order(values))));
+        return;
+      case VtkShown::vector_x:
+      case VtkShown::point_x:
+        if constexpr (std::is_same_v<typename Field::Element, double>)
+          pending_x = in_id_order(values);
+        return;
+      case VtkShown::vector_y:
+      case VtkShown::point_y:
+        if constexpr (std::is_same_v<typename Field::Element, double>) {
+          std::vector<double> xyz(3 * by_id.size(), 0.0);
+          for (std::size_t k = 0; k < by_id.size(); ++k) {
+            xyz[3 * k] = pending_x[k];
+            xyz[3 * k + 1] = values[by_id[k]];
+          }
+          std::string& to = field.vtk == VtkShown::vector_y ? point_data : points;
+          to.append(array_line("Float64", field.vtk_name, 3, data.add(xyz)));
+        }
+        return;
+    }
+  }
+};
+
+}  // namespace
+
 std::string encode_vtp(const Particles& p, double time) {
   const std::size_t n = p.size();
   std::vector<std::size_t> by_id(n);
   for (std::size_t i = 0; i < n; ++i)
     by_id[p.id[i]] = i;
-  std::vector<double> points(3 * n), velocity(3 * n), density(n), pressure(n);
-  std::vector<std::uint8_t> kind(n);
-  std::vector<std::uint32_t> id(n);
+  AppendedData data;
+  // Point data first, then the points: the order of the blocks in the appended data.
+  VtkArrays arrays{p, by_id, data, {}, {}, {}};
+  for_each_particle_field([&](const auto& field) {
+    if (field.vtk != VtkShown::point_x && field.vtk != VtkShown::point_y) arrays(field);
+  });
+  for_each_particle_field([&](const auto& field) {
+    if (field.vtk == VtkShown::point_x || field.vtk == VtkShown::point_y) arrays(field);
+  });
   std::vector<std::int64_t> connectivity(n), offsets(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = by_id[k];
-    points[3 * k] = p.x[i];
-    points[3 * k + 1] = p.y[i];
-    points[3 * k + 2] = 0.0;
-    velocity[3 * k] = p.vx[i];
-    velocity[3 * k + 1] = p.vy[i];
-    velocity[3 * k + 2] = 0.0;
-    density[k] = p.density[i];
-    pressure[k] = p.pressure[i];
-    kind[k] = static_cast<std::uint8_t>(p.kind[i]);
-    id[k] = p.id[i];
     connectivity[k] = static_cast<std::int64_t>(k);
     offsets[k] = static_cast<std::int64_t>(k + 1);
   }
-  AppendedData data;
-  const auto array = [&](const char* type, const char* name, int components, auto offset) {
-    std::string line = "        <DataArray type=\"";
-    line.append(type).append("\" Name=\"").append(name).append("\"");
-    if (components > 1) line.append(" NumberOfComponents=\"").append(std::to_string(components));
-    if (components > 1) line.append("\"");
-    line.append(" format=\"appended\" offset=\"").append(std::to_string(offset)).append("\"/>\n");
-    return line;
-  };
   std::string xml;
   xml.append("<?xml version=\"1.0\"?>\n")
       .append("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"")
@@ -108,16 +171,12 @@ std::string encode_vtp(const Particles& p, double time) {
       .append(std::to_string(n))
       .append("\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n")
       .append("      <PointData Scalars=\"density\" Vectors=\"velocity\">\n");
-  xml.append(array("Float64", "velocity", 3, data.add(velocity)));
-  xml.append(array("Float64", "density", 1, data.add(density)));
-  xml.append(array("Float64", "pressure", 1, data.add(pressure)));
-  xml.append(array("UInt8", "kind", 1, data.add(kind)));
-  xml.append(array("UInt32", "id", 1, data.add(id)));
+  xml.append(arrays.point_data);
   xml.append("      </PointData>\n      <Points>\n");
-  xml.append(array("Float64", "position", 3, data.add(points)));
+  xml.append(arrays.points);
   xml.append("      </Points>\n      <Verts>\n");
-  xml.append(array("Int64", "connectivity", 1, data.add(connectivity)));
-  xml.append(array("Int64", "offsets", 1, data.add(offsets)));
+  xml.append(array_line(vtk_type<std::int64_t>(), "connectivity", 1, data.add(connectivity)));
+  xml.append(array_line(vtk_type<std::int64_t>(), "offsets", 1, data.add(offsets)));
   xml.append("      </Verts>\n    </Piece>\n  </PolyData>\n")
       .append("  <AppendedData encoding=\"raw\">\n   _")
       .append(data.bytes())
