@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -10,6 +11,12 @@
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
+
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "io/io_error.hpp"
 
@@ -22,29 +29,45 @@ namespace {
 constexpr char kMagic[8] = {'S', 'P', 'H', '2', 'D', 'C', 'K', 'P'};
 constexpr std::uint32_t kByteOrderMarker = 0x01020304;
 
+/// Longest strings a checkpoint may hold (a resolved scene, its name, its file's path).
+constexpr std::uint64_t kMaxSceneBytes = std::uint64_t{16} << 20;
+constexpr std::uint64_t kMaxNameBytes = 4096;
+constexpr std::uint64_t kMaxPathBytes = 4096;
+
+/// The payload's writing side of visit_checkpoint().
 class Writer {
  public:
   template <class T>
-  void value(const T& v) {
+  void value(const char*, const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
-  void text(const std::string& s) {
-    value<std::uint64_t>(s.size());
+  void flag(const char* field, const bool& b) { value<std::uint8_t>(field, b ? 1 : 0); }
+  void text(const char* field, const std::string& s, std::uint64_t) {
+    value<std::uint64_t>(field, s.size());
     bytes_.append(s);
   }
+  /// The number of elements of `v` (whose elements follow, field by field).
   template <class T>
-  void array(const std::vector<T>& v) {
-    value<std::uint64_t>(v.size());
+  void sequence(const char* field, const std::vector<T>& v, std::size_t) {
+    value<std::uint64_t>(field, v.size());
+  }
+  template <class T>
+  void array(const char* field, const std::vector<T>& v, std::uint64_t) {
+    value<std::uint64_t>(field, v.size());
     if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
+  /// A value derived from what came before, stored to be checked on reading.
+  void derived(const char* field, std::uint64_t v) { value(field, v); }
   std::string& bytes() { return bytes_; }
 
  private:
   std::string bytes_;
 };
 
-/// Bounds-checked reads of the payload; any overrun is a malformed file.
+/// The payload's reading side of visit_checkpoint(): bounds-checked, and every length read
+/// is checked against the bytes left before anything is allocated. Any overrun is a
+/// malformed file.
 class Reader {
  public:
   Reader(std::string_view bytes, const fs::path& origin) : bytes_(bytes), origin_(origin) {}
@@ -53,195 +76,257 @@ class Reader {
     throw InputError(origin_, "malformed checkpoint: " + what);
   }
   template <class T>
-  T value(const char* field) {
+  void value(const char* field, T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     if (bytes_.size() - at_ < sizeof(T)) fail(std::string("payload ends inside ") + field);
-    T v;
     std::memcpy(&v, bytes_.data() + at_, sizeof v);
     at_ += sizeof v;
-    return v;
   }
+  void flag(const char* field, bool& b) {
+    std::uint8_t v = 0;
+    value(field, v);
+    if (v > 1) fail(std::string(field) + " is neither 0 nor 1");
+    b = v == 1;
+  }
+  void text(const char* field, std::string& s, std::uint64_t most) {
+    const std::uint64_t n = length(field, 1);
+    if (n > most) fail(std::string(field) + " is longer than " + std::to_string(most) + " bytes");
+    s.assign(bytes_.substr(at_, n));
+    at_ += n;
+  }
+  template <class T>
+  void sequence(const char* field, std::vector<T>& v, std::size_t bytes_each) {
+    v.resize(length(field, bytes_each));
+  }
+  template <class T>
+  void array(const char* field, std::vector<T>& v, std::uint64_t expected) {
+    const std::uint64_t n = length(field, sizeof(T));
+    if (n != expected) fail(std::string(field) + " has a length other than the particle count");
+    v.resize(n);
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+    at_ += n * sizeof(T);
+  }
+  void derived(const char* field, std::uint64_t expected) {
+    std::uint64_t v = 0;
+    value(field, v);
+    if (v != expected) fail(std::string(field) + " does not match the data it was derived from");
+  }
+  bool done() const { return at_ == bytes_.size(); }
+
+ private:
   std::uint64_t length(const char* field, std::size_t element_size) {
-    const auto n = value<std::uint64_t>(field);
+    std::uint64_t n = 0;
+    value(field, n);
     if (n > (bytes_.size() - at_) / element_size) {
       fail(std::string(field) + " claims more bytes than the payload holds");
     }
     return n;
   }
-  std::string text(const char* field) {
-    const std::uint64_t n = length(field, 1);
-    std::string s(bytes_.substr(at_, n));
-    at_ += n;
-    return s;
-  }
-  template <class T>
-  std::vector<T> array(const char* field, std::uint64_t expected) {
-    const std::uint64_t n = length(field, sizeof(T));
-    if (n != expected) fail(std::string(field) + " has a length other than the particle count");
-    std::vector<T> v(n);
-    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
-    at_ += n * sizeof(T);
-    return v;
-  }
-  bool done() const { return at_ == bytes_.size(); }
-
- private:
   std::string_view bytes_;
   fs::path origin_;
   std::size_t at_ = 0;
 };
 
-// Every field of Diagnostics (a field added there belongs here, and in get_diagnostics).
-void put_diagnostics(Writer& w, const Diagnostics& d) {
-  w.value(d.step);
-  for (const double v : {d.time, d.dt, d.kinetic_energy, d.internal_energy, d.dissipated_energy,
-                         d.total_energy, d.momentum_x, d.momentum_y, d.density_min, d.density_max,
-                         d.density_mean, d.max_speed, d.wall_energy, d.gravity_energy}) {
-    w.value(v);
+/// Every field of Diagnostics, for Writer and Reader alike (a field added there belongs here).
+template <class Archive, class D>
+void visit_diagnostics(Archive& a, D& d) {
+  a.value("initial.step", d.step);
+  for (auto* v : {&d.time, &d.dt, &d.kinetic_energy, &d.internal_energy, &d.dissipated_energy,
+                  &d.total_energy, &d.momentum_x, &d.momentum_y, &d.density_min, &d.density_max,
+                  &d.density_mean, &d.max_speed, &d.wall_energy, &d.gravity_energy}) {
+    a.value("initial diagnostics", *v);
   }
-  w.value(d.dt_force_violations);
+  a.value("initial.dt_force_violations", d.dt_force_violations);
 }
 
-Diagnostics get_diagnostics(Reader& r) {
-  Diagnostics d;
-  d.step = r.value<std::int64_t>("initial.step");
-  for (double* v : {&d.time, &d.dt, &d.kinetic_energy, &d.internal_energy, &d.dissipated_energy,
-                    &d.total_energy, &d.momentum_x, &d.momentum_y, &d.density_min, &d.density_max,
-                    &d.density_mean, &d.max_speed, &d.wall_energy, &d.gravity_energy}) {
-    *v = r.value<double>("initial diagnostics");
+/// The payload, field by field, in file order: one description that Writer writes and Reader
+/// reads (C is Checkpoint or const Checkpoint).
+template <class Archive, class C>
+void visit_checkpoint(Archive& a, C& c) {
+  a.text("scene_toml", c.scene_toml, kMaxSceneBytes);
+  a.derived("scene_hash", fnv1a64(c.scene_toml));
+  a.text("scene_name", c.scene_name, kMaxNameBytes);
+  a.text("scene_file", c.scene_file, kMaxPathBytes);
+  a.value("smoothing_length", c.smoothing_length);
+
+  auto& s = c.state;
+  a.value("time", s.time);
+  a.value("steps", s.steps);
+  a.value("last_dt", s.last_dt);
+  a.value("dissipated_energy", s.dissipated_energy);
+  a.value("heating_rate", s.heating_rate);
+  a.value("force_evaluations", s.force_evaluations);
+  a.value("last_force_violations", s.last_force_violations);
+  a.value("steps_with_violations", s.steps_with_violations);
+  std::uint64_t n = s.particles.size();
+  a.value("particle count", n);
+  for_each_particle_field(
+      [&](const auto& field) { a.array(field.name, s.particles.*field.member, n); });
+
+  visit_diagnostics(a, c.initial);
+  a.value("momentum_scale", c.momentum_scale);
+  a.value("wall_seconds", c.wall_seconds);
+
+  a.flag("render", c.settings.render);
+  a.value("max_steps", c.settings.max_steps);
+  a.value("checkpoint_every", c.settings.checkpoint_every);
+  a.value("vtk_every", c.settings.vtk_every);
+
+  auto& o = c.outputs;
+  a.value("csv_rows", o.csv_rows);
+  a.value("last_csv_step", o.last_csv_step);
+  a.value("frames", o.frames);
+  a.value("frame_schedule", o.frame_schedule);
+  a.value("last_frame_time", o.last_frame_time);
+  a.flag("has_color_range", o.has_color_range);
+  a.value("color_min", o.color_min);
+  a.value("color_max", o.color_max);
+  a.sequence("vtk steps", o.vtk, sizeof(std::int64_t) + sizeof(double));
+  for (auto& v : o.vtk) {
+    a.value("vtk step", v.step);
+    a.value("vtk time", v.time);
   }
-  d.dt_force_violations = r.value<std::int64_t>("initial.dt_force_violations");
-  return d;
+}
+
+/// Throws the InputError of a checkpoint whose fields no run writes.
+struct Refuse {
+  const fs::path& origin;
+  [[noreturn]] void operator()(const std::string& what) const {
+    throw InputError(origin, "malformed checkpoint: " + what);
+  }
+};
+
+bool finite(double v) {
+  return std::isfinite(v);
+}
+
+/// The particles: known kinds, ids a permutation, every double finite, fluid masses and
+/// densities positive, and h within (kMinHOverDx, kMaxHOverDx) of each fluid particle's
+/// spacing sqrt(m / rho) (a run's h is 0.5 to 3 spacings; what lies far outside is no run's).
+void validate_particles(const Checkpoint& c, const Refuse& fail) {
+  constexpr double kMinHOverDx = 0.05, kMaxHOverDx = 20.0;
+  const Particles& p = c.state.particles;
+  const std::size_t n = p.size();
+  if (n == 0) fail("no particles");
+  if (n > std::numeric_limits<std::uint32_t>::max()) fail("more particles than ids");
+  for_each_particle_field([&](const auto& field) {
+    if constexpr (std::is_same_v<typename std::decay_t<decltype(field)>::Element, double>) {
+      const auto& values = p.*field.member;
+      if (!std::all_of(values.begin(), values.end(), finite)) {
+        fail(std::string("non-finite ") + field.name);
+      }
+    }
+  });
+  std::vector<bool> seen(n, false);
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.id[i] >= n || seen[p.id[i]]) fail("particle ids are not a permutation");
+    seen[p.id[i]] = true;
+    if (p.kind[i] == ParticleKind::wall) continue;
+    if (p.kind[i] != ParticleKind::fluid) fail("unknown particle kind");
+    ++fluid;
+    if (!(p.mass[i] > 0.0) || !(p.density[i] > 0.0)) fail("fluid mass or density not positive");
+    const double h_over_dx = c.smoothing_length / std::sqrt(p.mass[i] / p.density[i]);
+    if (!(h_over_dx > kMinHOverDx && h_over_dx < kMaxHOverDx)) {
+      fail("smoothing length " + std::to_string(c.smoothing_length) + " is " +
+           std::to_string(h_over_dx) + " particle spacings sqrt(m / rho)");
+    }
+  }
+  if (fluid == 0) fail("no fluid particles");
+}
+
+/// The core's counters: times and steps consistent with each other.
+void validate_state(const Checkpoint& c, const Refuse& fail) {
+  const SimulationState& s = c.state;
+  const auto n = static_cast<std::int64_t>(s.particles.size());
+  if (!(c.smoothing_length > 0.0) || !finite(c.smoothing_length)) {
+    fail("smoothing length is not a positive number");
+  }
+  if (s.steps < 0 || !(s.time >= 0.0) || !finite(s.time) || !(s.last_dt >= 0.0) ||
+      !(s.last_dt <= s.time) || (s.steps == 0) != (s.time == 0.0) ||
+      (s.steps == 0) != (s.last_dt == 0.0)) {
+    fail("time, last dt and steps disagree");
+  }
+  // One evaluation at the start, then one or two per step.
+  if (s.steps > (std::numeric_limits<std::int64_t>::max() - 1) / 2 ||
+      s.force_evaluations < s.steps + 1 || s.force_evaluations > 2 * s.steps + 1) {
+    fail("force evaluations disagree with the steps");
+  }
+  if (s.last_force_violations < 0 || s.last_force_violations > n || s.steps_with_violations < 0 ||
+      s.steps_with_violations > s.steps) {
+    fail("force-bound violations out of range");
+  }
+  if (!finite(s.dissipated_energy) || !finite(s.heating_rate)) fail("non-finite energy");
+  const Diagnostics& d = c.initial;
+  if (d.step != 0 || d.time != 0.0 || d.dt_force_violations < 0 || d.dt_force_violations > n) {
+    fail("initial diagnostics are not a step-0 row");
+  }
+  for (const double v : {d.dt, d.kinetic_energy, d.internal_energy, d.dissipated_energy,
+                         d.total_energy, d.momentum_x, d.momentum_y, d.density_min, d.density_max,
+                         d.density_mean, d.max_speed, d.wall_energy, d.gravity_energy}) {
+    if (!finite(v)) fail("non-finite initial diagnostics");
+  }
+  if (!(c.momentum_scale > 0.0) || !finite(c.momentum_scale) || !(c.wall_seconds >= 0.0) ||
+      !finite(c.wall_seconds)) {
+    fail("momentum scale or wall time out of range");
+  }
+}
+
+/// The run's settings and how far its outputs had got.
+void validate_outputs(const Checkpoint& c, const Refuse& fail) {
+  const std::int64_t steps = c.state.steps;
+  const RunSettings& r = c.settings;
+  if (r.max_steps < -1 || r.vtk_every < 0 || !(r.checkpoint_every >= 0.0) ||
+      !finite(r.checkpoint_every)) {
+    fail("run settings out of range");
+  }
+  const OutputProgress& o = c.outputs;
+  constexpr std::int64_t kMostFrames = std::numeric_limits<int>::max();
+  if (o.csv_rows < 1 || o.csv_rows > steps + 1 || o.last_csv_step < 0 || o.last_csv_step > steps ||
+      o.frames < 0 || o.frame_schedule < 0 || o.frames > kMostFrames ||
+      o.frame_schedule > kMostFrames) {
+    fail("counters out of range");
+  }
+  if (!(o.last_frame_time == -1.0 ||
+        (o.last_frame_time >= 0.0 && o.last_frame_time <= c.state.time))) {
+    fail("last frame time out of range");
+  }
+  if (o.has_color_range &&
+      !(finite(o.color_min) && finite(o.color_max) && o.color_min < o.color_max)) {
+    fail("colour range out of range");
+  }
+  if (o.vtk.size() > static_cast<std::uint64_t>(steps) + 1) fail("more vtk steps than steps");
+  for (std::size_t k = 0; k < o.vtk.size(); ++k) {
+    const VtkStep& v = o.vtk[k];
+    if (v.step < 0 || v.step > steps || !(v.time >= 0.0 && v.time <= c.state.time) ||
+        (k > 0 && !(v.step > o.vtk[k - 1].step))) {
+      fail("vtk step out of range");
+    }
+  }
+}
+
+/// A checkpoint is checked as strictly as a scene: every field range-checked, assuming a
+/// crafted file (the checksum is no integrity check).
+void validate_checkpoint(const Checkpoint& c, const Refuse& fail) {
+  if (c.scene_toml.empty()) fail("no scene");
+  if (c.scene_name.empty()) fail("no scene name");
+  validate_state(c, fail);
+  validate_particles(c, fail);
+  validate_outputs(c, fail);
 }
 
 std::string encode_payload(const Checkpoint& c) {
   Writer w;
-  w.text(c.scene_toml);
-  w.text(c.scene_name);
-  w.text(c.scene_file);
-  w.value(c.smoothing_length);
-
-  const SimulationState& s = c.state;
-  w.value(s.time);
-  w.value(s.steps);
-  w.value(s.last_dt);
-  w.value(s.dissipated_energy);
-  w.value(s.heating_rate);
-  w.value(s.force_evaluations);
-  w.value(s.last_force_violations);
-  w.value(s.steps_with_violations);
-  const Particles& p = s.particles;
-  w.value<std::uint64_t>(p.size());
-  for (const auto* field : {&p.x, &p.y, &p.vx, &p.vy, &p.ax, &p.ay, &p.mass, &p.density,
-                            &p.pressure, &p.density_rate}) {
-    w.array(*field);
-  }
-  w.array(p.id);
-  w.array(p.kind);
-
-  put_diagnostics(w, c.initial);
-  w.value(c.momentum_scale);
-  w.value(c.wall_seconds);
-
-  w.value<std::uint8_t>(c.settings.render ? 1 : 0);
-  w.value(c.settings.max_steps);
-  w.value(c.settings.checkpoint_every);
-  w.value(c.settings.vtk_every);
-
-  const OutputProgress& o = c.outputs;
-  w.value(o.csv_rows);
-  w.value(o.last_csv_step);
-  w.value(o.frames);
-  w.value(o.frame_schedule);
-  w.value(o.last_frame_time);
-  w.value<std::uint8_t>(o.has_color_range ? 1 : 0);
-  w.value(o.color_min);
-  w.value(o.color_max);
-  w.value<std::uint64_t>(o.vtk.size());
-  for (const VtkStep& v : o.vtk) {
-    w.value(v.step);
-    w.value(v.time);
-  }
+  visit_checkpoint(w, c);
   return std::move(w.bytes());
 }
 
 Checkpoint decode_payload(std::string_view payload, const fs::path& origin) {
   Reader r(payload, origin);
   Checkpoint c;
-  c.scene_toml = r.text("scene_toml");
-  c.scene_name = r.text("scene_name");
-  c.scene_file = r.text("scene_file");
-  c.smoothing_length = r.value<double>("smoothing_length");
-
-  SimulationState& s = c.state;
-  s.time = r.value<double>("time");
-  s.steps = r.value<std::int64_t>("steps");
-  s.last_dt = r.value<double>("last_dt");
-  s.dissipated_energy = r.value<double>("dissipated_energy");
-  s.heating_rate = r.value<double>("heating_rate");
-  s.force_evaluations = r.value<std::int64_t>("force_evaluations");
-  s.last_force_violations = r.value<std::int64_t>("last_force_violations");
-  s.steps_with_violations = r.value<std::int64_t>("steps_with_violations");
-  const auto n = r.value<std::uint64_t>("particle count");
-  Particles& p = s.particles;
-  const char* names[] = {"x",  "y",    "vx",      "vy",       "ax",
-                         "ay", "mass", "density", "pressure", "density_rate"};
-  std::vector<double>* fields[] = {&p.x,  &p.y,    &p.vx,      &p.vy,       &p.ax,
-                                   &p.ay, &p.mass, &p.density, &p.pressure, &p.density_rate};
-  for (std::size_t k = 0; k < std::size(fields); ++k)
-    *fields[k] = r.array<double>(names[k], n);
-  p.id = r.array<std::uint32_t>("id", n);
-  p.kind = r.array<ParticleKind>("kind", n);
-
-  c.initial = get_diagnostics(r);
-  c.momentum_scale = r.value<double>("momentum_scale");
-  c.wall_seconds = r.value<double>("wall_seconds");
-
-  const auto render = r.value<std::uint8_t>("render");
-  if (render > 1) r.fail("render flag is neither 0 nor 1");
-  c.settings.render = render == 1;
-  c.settings.max_steps = r.value<std::int64_t>("max_steps");
-  c.settings.checkpoint_every = r.value<double>("checkpoint_every");
-  c.settings.vtk_every = r.value<std::int64_t>("vtk_every");
-
-  OutputProgress& o = c.outputs;
-  o.csv_rows = r.value<std::int64_t>("csv_rows");
-  o.last_csv_step = r.value<std::int64_t>("last_csv_step");
-  o.frames = r.value<std::int64_t>("frames");
-  o.frame_schedule = r.value<std::int64_t>("frame_schedule");
-  o.last_frame_time = r.value<double>("last_frame_time");
-  const auto has_range = r.value<std::uint8_t>("has_color_range");
-  if (has_range > 1) r.fail("colour range flag is neither 0 nor 1");
-  o.has_color_range = has_range == 1;
-  o.color_min = r.value<double>("color_min");
-  o.color_max = r.value<double>("color_max");
-  const std::uint64_t vtk_count = r.length("vtk steps", 2 * sizeof(std::int64_t));
-  o.vtk.resize(vtk_count);
-  for (VtkStep& v : o.vtk) {
-    v.step = r.value<std::int64_t>("vtk step");
-    v.time = r.value<double>("vtk time");
-  }
+  visit_checkpoint(r, c);
   if (!r.done()) r.fail("bytes left over after the last field");
-
-  // The values themselves: what no run writes is refused here, the core checks the state.
-  if (c.scene_toml.empty()) r.fail("no scene");
-  if (!(c.smoothing_length > 0.0) || !std::isfinite(c.smoothing_length)) {
-    r.fail("smoothing length is not a positive number");
-  }
-  if (n == 0) r.fail("no particles");
-  if (s.steps < 0 || o.csv_rows < 1 || o.csv_rows > s.steps + 1 || o.last_csv_step < 0 ||
-      o.last_csv_step > s.steps || o.frames < 0 || o.frame_schedule < 0 ||
-      o.frames > std::numeric_limits<int>::max() ||
-      o.frame_schedule > std::numeric_limits<int>::max() || c.settings.max_steps < -1 ||
-      c.settings.vtk_every < 0 || !(c.settings.checkpoint_every >= 0.0) ||
-      !std::isfinite(c.settings.checkpoint_every) || !std::isfinite(c.wall_seconds) ||
-      !std::isfinite(c.momentum_scale) ||
-      (o.has_color_range && !(o.color_min < o.color_max && std::isfinite(o.color_max)))) {
-    r.fail("counters out of range");
-  }
-  for (const VtkStep& v : o.vtk) {
-    if (v.step < 0 || v.step > s.steps || !std::isfinite(v.time)) r.fail("vtk step out of range");
-  }
+  validate_checkpoint(c, Refuse{origin});
   return c;
 }
 
@@ -337,6 +422,47 @@ Checkpoint read_checkpoint(const fs::path& path) {
 
 namespace {
 
+/// The whole of a small file, or nullopt where it cannot be read.
+std::optional<std::string> slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return std::nullopt;
+  return text.str();
+}
+
+}  // namespace
+
+Checkpoint read_run_checkpoint(const fs::path& dir) {
+  const fs::path path = dir / "checkpoint.bin";
+  Checkpoint checkpoint = read_checkpoint(path);
+  const fs::path summary_path = dir / "run.json";
+  const auto refuse = [&](const std::string& what) {
+    throw InputError(path, "not this run's checkpoint: " + what);
+  };
+  const std::optional<std::string> text = slurp(summary_path);
+  if (!text) refuse("cannot read " + summary_path.string());
+  const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  if (!summary.is_object() || !summary.contains("scene") || !summary["scene"].is_string() ||
+      !summary.contains("scene_toml") || !summary["scene_toml"].is_string()) {
+    refuse(summary_path.string() + " is not a run summary with \"scene\" and \"scene_toml\"");
+  }
+  const auto& scene_name = summary["scene"].get_ref<const std::string&>();
+  const auto& scene_toml = summary["scene_toml"].get_ref<const std::string&>();
+  if (scene_name != checkpoint.scene_name) {
+    refuse("it is of scene \"" + checkpoint.scene_name + "\", " + summary_path.string() +
+           " of scene \"" + scene_name + "\"");
+  }
+  if (fnv1a64(scene_toml) != fnv1a64(checkpoint.scene_toml) ||
+      scene_toml != checkpoint.scene_toml) {
+    refuse("its resolved scene differs from the one in " + summary_path.string());
+  }
+  return checkpoint;
+}
+
+namespace {
+
 /// The number in NAME = prefix + digits + suffix, or -1.
 std::int64_t numbered(const std::string& name, std::string_view prefix, std::string_view suffix) {
   if (name.size() <= prefix.size() + suffix.size() || !name.starts_with(prefix) ||
@@ -354,21 +480,45 @@ std::int64_t numbered(const std::string& name, std::string_view prefix, std::str
   return value;
 }
 
+/// Removes the entries of `folder` (if it exists) whose file name `doomed` accepts.
 template <class Predicate>
-void remove_numbered(const fs::path& folder, std::string_view prefix, std::string_view suffix,
-                     Predicate stale) {
+void remove_where(const fs::path& folder, Predicate doomed) {
   std::error_code error;
   if (!fs::is_directory(folder, error)) return;
-  std::vector<fs::path> doomed;
+  std::vector<fs::path> found;
   for (const auto& entry : fs::directory_iterator(folder, error)) {
-    const std::int64_t k = numbered(entry.path().filename().string(), prefix, suffix);
-    if (k >= 0 && stale(k)) doomed.push_back(entry.path());
+    if (doomed(entry)) found.push_back(entry.path());
   }
   if (error) throw IoError(folder, "cannot list: " + error.message());
-  for (const fs::path& path : doomed) {
+  for (const fs::path& path : found) {
     fs::remove(path, error);
     if (error) throw IoError(path, "cannot remove: " + error.message());
   }
+}
+
+template <class Predicate>
+void remove_numbered(const fs::path& folder, std::string_view prefix, std::string_view suffix,
+                     Predicate stale) {
+  remove_where(folder, [&](const fs::directory_entry& entry) {
+    const std::int64_t k = numbered(entry.path().filename().string(), prefix, suffix);
+    return k >= 0 && stale(k);
+  });
+}
+
+/// A temporary of an atomic write: NAME.tmp (AtomicFile), or NAME.tmp-SUFFIX and
+/// .NAME.tmp-SUFFIX (the PNG writer's, and any that name their temporaries alike).
+bool is_temporary(const std::string& name) {
+  const std::size_t tmp = name.rfind(".tmp");
+  if (tmp == std::string::npos || tmp == 0 || (name[0] == '.' && tmp == 1)) return false;
+  const std::string_view rest = std::string_view(name).substr(tmp + 4);
+  return rest.empty() || (rest.size() > 1 && rest[0] == '-');
+}
+
+void remove_temporaries(const fs::path& folder) {
+  remove_where(folder, [](const fs::directory_entry& entry) {
+    std::error_code error;
+    return entry.is_regular_file(error) && is_temporary(entry.path().filename().string());
+  });
 }
 
 }  // namespace
@@ -388,6 +538,8 @@ void discard_outputs_after(const fs::path& dir, std::int64_t step, const OutputP
   });
   remove_numbered(dir / "frames", "frame_", ".png",
                   [&](std::int64_t k) { return k >= outputs.frames; });
+  for (const char* folder : {"", "frames", "particles", "vtk"})
+    remove_temporaries(dir / folder);
 }
 
 }  // namespace sph::io

@@ -10,12 +10,16 @@
 ///         12     4  byte-order marker 0x01020304
 ///         16     8  payload size in bytes
 ///         24     8  FNV-1a 64 checksum of the payload
-///         32     -  payload: the fields of Checkpoint in declaration order; strings and
-///                   arrays as a u64 length followed by their bytes
+///         32     -  payload: the fields of Checkpoint in declaration order, the resolved
+///                   scene followed by its FNV-1a 64 hash, the particle arrays in the
+///                   order of sph::kParticleFields; strings and arrays as a u64 length
+///                   followed by their bytes
 ///
 /// A file is read only whole: a wrong magic, version or byte order, a size that is not the
 /// header's, a checksum mismatch or a field that fails validation is refused with
-/// InputError before anything of it is used.
+/// InputError before anything of it is used. The checksum catches accidents only: every
+/// field is validated as if the file were crafted (lengths against the bytes left before
+/// anything is allocated, every number range-checked, ids a permutation).
 
 #include <cstdint>
 #include <filesystem>
@@ -29,7 +33,8 @@
 
 namespace sph::io {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  ///< 2: no reorder interval
+/// 2: no reorder interval; 3: the scene's hash, arrays in kParticleFields order (kind, id)
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 /// How far the run's outputs had got when the checkpoint was taken; a resume keeps what
@@ -78,13 +83,22 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& check
 /// Reads and decodes. Throws InputError (missing, truncated, corrupt, other version).
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
+/// The checkpoint of the run in `dir`: reads DIR/checkpoint.bin (read_checkpoint) and refuses
+/// it with InputError unless DIR/run.json names the same scene (key "scene") and the same
+/// resolved scene (key "scene_toml", compared exactly, and its hash with the checkpoint's):
+/// a checkpoint copied in from another run is not resumed. Changes nothing.
+Checkpoint read_run_checkpoint(const std::filesystem::path& dir);
+
 /// FNV-1a, 64 bits.
 std::uint64_t fnv1a64(std::string_view bytes);
 
 /// Removes the outputs of `dir` that come after a checkpoint at `step`, which a resumed run writes
 /// anew: particle dumps and .vtp files of later steps (and of the checkpoint's step when no
 /// schedule asked for them, i.e. those an interruption added), frames from number
-/// outputs.frames on; particles.pvd is rewritten. Call it only after the checkpoint and the
+/// outputs.frames on; and the temporaries of atomic writes an interruption left (hidden
+/// `.NAME.tmp-*` and `NAME.tmp`, `NAME.tmp-*` files of frames, dumps, .vtp files, run.json
+/// and the checkpoint, in `dir` and its frames/, particles/ and vtk/ folders only).
+/// particles.pvd is rewritten. Call it only after the checkpoint and the
 /// CSV were accepted. Throws IoError.
 void discard_outputs_after(const std::filesystem::path& dir, std::int64_t step,
                            const OutputProgress& outputs, int dump_every);

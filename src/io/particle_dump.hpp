@@ -1,7 +1,8 @@
 #pragma once
 /// \file particle_dump.hpp
-/// DIR/particles/particles_NNNNNN.csv (NNNNNN = step): x,y,vx,vy,density,pressure, one
-/// row per fluid particle in the order of its permanent id.
+/// DIR/particles/particles_NNNNNN.csv (NNNNNN = step): x,y,vx,vy,density,pressure (the
+/// `dumped` fields of sph::kParticleFields, in its order), one row per fluid particle in
+/// the order of its permanent id.
 
 #include <cstdint>
 #include <filesystem>

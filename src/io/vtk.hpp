@@ -6,7 +6,8 @@
 ///
 /// Each .vtp holds every particle (fluid and wall) in the order of its permanent id: the
 /// points (x, y, 0), one vertex cell per point (so ParaView draws them as they are), and the
-/// point data velocity (vx, vy, 0), density, pressure, kind (0 fluid, 1 wall) and id. The
+/// point data velocity (vx, vy, 0), density, pressure, kind (0 fluid, 1 wall) and id (as
+/// sph::kParticleFields says, in its order). The
 /// arrays are binary appended data, raw encoding, each block preceded by its byte count as
 /// a UInt64 (header_type="UInt64"), in the machine's byte order as byte_order says.
 
