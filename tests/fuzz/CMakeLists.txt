@@ -9,3 +9,10 @@ target_compile_definitions(scene_fuzz PRIVATE TOML_HEADER_ONLY=1)
 target_include_directories(scene_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(scene_fuzz PRIVATE sph_core PkgConfig::SPH_FUZZ_MUPARSER sph_warnings)
 target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer)
+
+# checkpoint_fuzz: libFuzzer target of checkpoint loading (decode_checkpoint, and a Simulation
+# restored from what it accepts, as --resume does).
+add_executable(checkpoint_fuzz checkpoint_fuzz.cpp)
+target_include_directories(checkpoint_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(checkpoint_fuzz PRIVATE sph_io sph_scene sph_warnings)
+target_link_options(checkpoint_fuzz PRIVATE -fsanitize=fuzzer)
