@@ -328,7 +328,8 @@ TEST(NeighborGrid, RefusesMoreCellsThanTheBound) {
   EXPECT_THROW(NeighborGrid(square, 2.0), std::invalid_argument);
 }
 
-// A position far outside the grid lands in an edge cell (clamped before the conversion).
+// A position far outside the grid lands in an edge cell (clamped before the conversion),
+// a NaN one in cell 0.
 TEST(NeighborGrid, FarPositionsLandInEdgeCells) {
   Domain d;
   d.periodic_x = d.periodic_y = false;
@@ -336,6 +337,7 @@ TEST(NeighborGrid, FarPositionsLandInEdgeCells) {
   EXPECT_EQ(grid.cell_of(-1e300, -1e300), 0);
   EXPECT_EQ(grid.cell_of(1e300, 1e300), grid.cell_count() - 1);
   EXPECT_EQ(grid.cell_of(1e300, -0.5), grid.cells_x() - 1);
+  EXPECT_EQ(grid.cell_of(std::nan(""), std::nan("")), 0);  // a diverged particle
 }
 
 // The one periodic wrap: values inside the period unchanged, others wrapped with

@@ -123,9 +123,10 @@ Stencil NeighborGrid::forward_stencil(std::uint32_t cell) const {
 int NeighborGrid::cell_of(double x, double y) const {
   // Clamp guards positions that round onto the far edge (x == width after a wrap, a wall
   // particle on the edge of a closed axis).
-  // Clamped before the conversion, so that a position far outside cannot overflow the int.
-  const int cx = static_cast<int>(std::clamp(x * inv_cell_w_, 0.0, cells_x_ - 1.0));
-  const int cy = static_cast<int>(std::clamp(y * inv_cell_h_, 0.0, cells_y_ - 1.0));
+  // Clamped before the conversion, so that a position far outside cannot overflow the int;
+  // fmax takes a NaN (a diverged particle) to cell 0.
+  const int cx = static_cast<int>(std::fmin(std::fmax(x * inv_cell_w_, 0.0), cells_x_ - 1.0));
+  const int cy = static_cast<int>(std::fmin(std::fmax(y * inv_cell_h_, 0.0), cells_y_ - 1.0));
   return cy * cells_x_ + cx;
 }
 
