@@ -7,18 +7,18 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <limits>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
 
-#include <fstream>
-#include <optional>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
 
 #include "io/io_error.hpp"
+#include "sph/neighbor_grid.hpp"
 
 namespace sph::io {
 
@@ -233,6 +233,16 @@ void validate_particles(const Checkpoint& c, const Refuse& fail) {
     }
   }
   if (fluid == 0) fail("no fluid particles");
+  // The box holds the particles, and the grid of cells of about h over the box is bounded
+  // (sph::kMaxGridCells): a smoothing length tiny against the particles' extent is no run's.
+  const auto [x_min, x_max] = std::minmax_element(p.x.begin(), p.x.end());
+  const auto [y_min, y_max] = std::minmax_element(p.y.begin(), p.y.end());
+  const double cells =
+      (*x_max - *x_min) / c.smoothing_length * ((*y_max - *y_min) / c.smoothing_length);
+  if (!(cells <= static_cast<double>(kMaxGridCells))) {
+    fail("smoothing length " + std::to_string(c.smoothing_length) + " gives more than " +
+         std::to_string(kMaxGridCells) + " cells over the particles");
+  }
 }
 
 /// The core's counters: times and steps consistent with each other.
@@ -291,8 +301,8 @@ void validate_outputs(const Checkpoint& c, const Refuse& fail) {
         (o.last_frame_time >= 0.0 && o.last_frame_time <= c.state.time))) {
     fail("last frame time out of range");
   }
-  if (o.has_color_range &&
-      !(finite(o.color_min) && finite(o.color_max) && o.color_min < o.color_max)) {
+  if (!finite(o.color_min) || !finite(o.color_max) ||
+      (o.has_color_range && !(o.color_min < o.color_max))) {
     fail("colour range out of range");
   }
   if (o.vtk.size() > static_cast<std::uint64_t>(steps) + 1) fail("more vtk steps than steps");
