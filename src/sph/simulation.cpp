@@ -147,7 +147,7 @@ void check_state(const SimulationState& s) {
 struct Simulation::Impl {
   SimulationParams params;
   SimulationState state;  ///< everything carried from step to step (the particles first)
-  int threads;  ///< every parallel loop's thread count: threads_for(params, particles.size())
+  int threads;  ///< every parallel loop's thread count: threads_for(params, state.particles.size())
   ForceModel model;
   ForceEvaluator evaluator;
   NeighborGrid grid;

@@ -1,6 +1,8 @@
 // libFuzzer target for checkpoint loading (scripts/fuzz.sh), the path of sph-render --resume.
 //
-// The input is a checkpoint file's bytes. What must hold for any input:
+// The input is a checkpoint file's bytes, whose header's payload size and checksum the harness
+// recomputes (as a crafted file would have them), so that mutations reach the validation of
+// the fields rather than the checksum. What must hold for any input:
 //   - decode_checkpoint either returns a checkpoint or throws InputError: nothing else
 //     escapes, nothing crashes, leaks or reads out of bounds (AddressSanitizer, UBSan);
 //   - an accepted checkpoint whose scene parses (SceneError otherwise) either builds a
@@ -15,8 +17,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
+#include <string>
 #include <string_view>
+#include <utility>
 
 #include "io/checkpoint.hpp"
 #include "io/io_error.hpp"
@@ -25,7 +30,13 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > (1 << 20)) return -1;  // keep inputs short; -1: not added to the corpus
-  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  if (bytes.size() >= sph::io::kCheckpointHeaderSize) {
+    const std::string_view payload = std::string_view(bytes).substr(sph::io::kCheckpointHeaderSize);
+    const std::uint64_t payload_size = payload.size(), checksum = sph::io::fnv1a64(payload);
+    std::memcpy(bytes.data() + 16, &payload_size, sizeof payload_size);
+    std::memcpy(bytes.data() + 24, &checksum, sizeof checksum);
+  }
   sph::io::Checkpoint checkpoint;
   try {
     checkpoint = sph::io::decode_checkpoint(bytes, "fuzz.bin");
