@@ -1,5 +1,6 @@
 add_library(sph_core
   config.cpp
+  conservation.cpp
   lattice.cpp
   neighbor_grid.cpp
   particles.cpp
