@@ -1,11 +1,13 @@
 #include "output_dir.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <string>
 #include <system_error>
 
 #include "io_error.hpp"
@@ -78,28 +80,121 @@ void write_file_atomically(const fs::path& path, const std::string& text, bool d
   file.commit();
 }
 
-void prepare_output_dir(const fs::path& dir, bool force) {
+namespace {
+
+/// What a run writes directly inside its folder (--force removes these, and *.mp4).
+constexpr const char* kRunOutputs[] = {
+    "diagnostics.csv", "run.json", "diagnostics.png", "particles", "frames",
+    "checkpoint.bin",  "vtk",      "particles.pvd"};
+
+/// The pid written in the lock file at `fd`, as text ("unknown" if unreadable).
+std::string lock_holder(int fd) {
+  char buffer[32] = {};
+  const ssize_t n = ::pread(fd, buffer, sizeof buffer - 1, 0);
+  std::string pid(buffer, n > 0 ? static_cast<std::size_t>(n) : 0);
+  while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' '))
+    pid.pop_back();
+  return pid.empty() ? "unknown" : pid;
+}
+
+[[noreturn]] void throw_in_use(const fs::path& dir, int fd) {
+  const std::string pid = lock_holder(fd);
+  ::close(fd);
+  throw InputError(dir, "output folder is in use by another sph-render run (pid " + pid +
+                            "); wait for it to end or choose another --out");
+}
+
+bool empty_but_the_lock(const fs::path& dir) {
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    if (entry.path().filename() != kLockFileName) return false;
+  }
+  return true;
+}
+
+void remove_run_outputs(const fs::path& dir) {
+  std::error_code error;
+  for (const char* name : kRunOutputs) {
+    fs::remove_all(dir / name, error);
+    if (error) throw IoError(dir / name, "cannot remove: " + error.message());
+  }
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    if (entry.path().extension() == ".mp4" && entry.is_regular_file()) {
+      fs::remove(entry.path(), error);
+    }
+  }
+}
+
+}  // namespace
+
+OutputLock::OutputLock(const fs::path& dir) {
+  const fs::path path = dir / kLockFileName;
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) throw IoError(path, std::string("cannot create lock file: ") + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) throw_in_use(dir, fd);
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+    const int error = errno;
+    ::close(fd);
+    throw IoError(path, std::string("cannot write lock file: ") + std::strerror(error));
+  }
+  fd_ = fd;
+}
+
+namespace {
+
+/// Empties the lock file (the pid is only true while the lock is held), then closes it,
+/// which drops the flock.
+void release(int fd) {
+  if (fd < 0) return;
+  if (::ftruncate(fd, 0) != 0) {
+    // a stale pid is harmless: it is read only while the lock is held
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+OutputLock::~OutputLock() {
+  release(fd_);
+}
+
+OutputLock::OutputLock(OutputLock&& other) noexcept : fd_(other.fd_) {
+  other.fd_ = -1;
+}
+
+OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
+  if (this != &other) {
+    release(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+void check_output_dir_free(const fs::path& dir) {
+  const int fd = ::open((dir / kLockFileName).c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return;  // no lock file: nobody holds the folder
+  // A shared lock is refused while another process holds the exclusive one.
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) throw_in_use(dir, fd);
+  ::close(fd);
+}
+
+OutputLock prepare_output_dir(const fs::path& dir, bool force) {
   std::error_code error;
   if (fs::exists(dir, error)) {
     if (!fs::is_directory(dir, error)) throw IoError(dir, "exists and is not a folder");
-    if (!fs::is_empty(dir, error)) {
-      if (!force) {
-        throw IoError(dir,
-                      "output folder exists and is not empty; pass --force to replace the "
-                      "files a run writes there");
-      }
-      for (const char* name : {"diagnostics.csv", "run.json", "diagnostics.png", "particles",
-                               "frames", "checkpoint.bin", "vtk", "particles.pvd"}) {
-        fs::remove_all(dir / name, error);
-        if (error) throw IoError(dir / name, "cannot remove: " + error.message());
-      }
-      for (const auto& entry : fs::directory_iterator(dir, error)) {
-        if (entry.path().extension() == ".mp4") fs::remove(entry.path(), error);
-      }
+    check_output_dir_free(dir);
+    if (!empty_but_the_lock(dir) && !force) {
+      throw IoError(dir,
+                    "output folder exists and is not empty; pass --force to replace the "
+                    "files a run writes there");
     }
   }
   fs::create_directories(dir, error);
   if (error) throw IoError(dir, "cannot create output folder: " + error.message());
+  OutputLock lock(dir);
+  if (force) remove_run_outputs(dir);
   // Probe that the folder is writable now rather than after the first step.
   const fs::path probe = dir / ".write-test";
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -108,6 +203,34 @@ void prepare_output_dir(const fs::path& dir, bool force) {
   }
   ::close(fd);
   fs::remove(probe, error);
+  return lock;
+}
+
+std::string output_name_problem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name == "." || name == "..") return "must be a file name, not '" + name + "'";
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '/') return "must be a plain file name inside the output folder (no '/')";
+    if (c == '\'' || c == '"' || c == '\\' || u < 0x20 || u == 0x7f) {
+      return "must not hold quotes, backslashes or control characters";
+    }
+  }
+  for (const char* own : kRunOutputs) {
+    if (name == own) return "'" + name + "' is one of the files the run writes";
+  }
+  if (name == kLockFileName || name.starts_with(".write-test") || name.ends_with(".tmp")) {
+    return "'" + name + "' is one of the files the run writes";
+  }
+  return "";
+}
+
+bool remove_output_file(const fs::path& dir, const std::string& name) {
+  if (!output_name_problem(name).empty()) return false;
+  std::error_code error;
+  const fs::path path = dir / name;
+  if (!fs::is_regular_file(fs::symlink_status(path, error))) return false;
+  return fs::remove(path, error);
 }
 
 }  // namespace sph::io
