@@ -75,14 +75,37 @@ awk -v f="$fps" 'BEGIN { exit !(f + 0 > 0) }' || die "bad frame rate '$fps'"
 if [ -e "$out" ] && [ "$force" -ne 1 ]; then
   die "$out exists; pass --force to overwrite it"
 fi
-overwrite=-n; [ "$force" -eq 1 ] && overwrite=-y
+# FFmpeg writes to a temporary name in the same folder, renamed on success, so that no
+# truncated video ever lies under the final name; it is removed on failure or a signal.
+# FFmpeg runs in the background so that a SIGINT or SIGTERM sent to this script (sph-render
+# passes its own on) is handled at once: FFmpeg is stopped and waited for.
+out_dir=$(dirname -- "$out")
+tmp="$out_dir/.partial-$$-$(basename -- "$out")"
+case "$tmp" in -*) tmp="./$tmp" ;; esac  # never read as an FFmpeg option
+ffmpeg_pid=""
+cleanup() { rm -f -- "$tmp"; }
+on_signal() {
+  if [ -n "$ffmpeg_pid" ]; then kill -TERM "$ffmpeg_pid" 2>/dev/null || true; wait "$ffmpeg_pid" 2>/dev/null || true; fi
+  cleanup
+  exit "$1"
+}
+trap cleanup EXIT
+trap 'on_signal 130' INT
+trap 'on_signal 143' TERM
 
 # libx264 with yuv420p needs even sizes: the scale filter rounds down to even.
-ffmpeg -hide_banner -loglevel error $overwrite \
+ffmpeg -nostdin -hide_banner -loglevel error -y \
   -framerate "$fps" -start_number "$first" -i "$dir/frames/frame_%06d.png" \
   -vf "scale=trunc(iw/2)*2:trunc(ih/2)*2" \
   -c:v libx264 -pix_fmt yuv420p -crf 18 -preset medium -movflags +faststart \
-  "$out" || die "ffmpeg failed"
+  "$tmp" &
+ffmpeg_pid=$!
+status=0
+wait "$ffmpeg_pid" || status=$?
+ffmpeg_pid=""
+[ "$status" -eq 0 ] || die "ffmpeg failed (exit $status)"
+mv -f -- "$tmp" "$out" || die "cannot rename $tmp to $out"
+trap - EXIT
 
 seconds=$(awk -v n="$count" -v f="$fps" 'BEGIN { printf "%.3f", n / f }')
 if [ -n "$run_fps" ]; then
