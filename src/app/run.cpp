@@ -1,0 +1,451 @@
+#include "app/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "app/helpers.hpp"
+#include "app/locate.hpp"
+#include "app/report.hpp"
+#include "app/resources.hpp"
+#include "io/io_error.hpp"
+#include "io/particle_dump.hpp"
+#include "sph/conservation.hpp"
+#include "sph/pair_sweeps.hpp"
+
+#ifdef SPH_HAVE_RENDER
+#include "app/frame_output.hpp"
+#else
+namespace sph::app {
+class FrameOutput {};  // built without the renderer: no frames
+}  // namespace sph::app
+#endif
+
+namespace fs = std::filesystem;
+
+namespace sph::app {
+
+namespace {
+
+double momentum_scale(const sph::Particles& p) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s += p.mass[i] * std::hypot(p.vx[i], p.vy[i]);
+  return s;
+}
+
+/// Sum of the fluid particles' masses [mass]: the M of the momentum sum in diagnostics.csv,
+/// which counts fluid particles only (scripts/plot-diagnostics draws |P - P0| / (M max|v|)).
+double fluid_mass(const sph::Particles& p) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == sph::ParticleKind::fluid) m += p.mass[i];
+  }
+  return m;
+}
+
+/// Refuses, before anything is allocated, a scene whose lattice needs more memory than the
+/// machine has (the count is the lattice's sites, an upper bound on the fill's particles).
+void check_memory(const sph::scene::Scene& scene, const sph::LatticeLayout& layout) {
+  const std::int64_t sites = std::int64_t{layout.columns} * layout.rows;
+  const std::string refusal = sph::app::memory_refusal(sites, sph::app::available_memory());
+  if (!refusal.empty()) throw UsageError(scene.source.string() + ": " + refusal);
+}
+
+/// The scene of a resumed run: the checkpoint's resolved scene (with --t-end, if given), and
+/// the smoothing length and re-sort interval it ran with.
+sph::scene::Scene resumed_scene(const sph::io::Checkpoint& checkpoint, const Options& options) {
+  sph::scene::Scene scene = sph::scene::parse_scene(
+      checkpoint.scene_toml, options.out / "checkpoint.bin", options.overrides);
+  scene.name = checkpoint.scene_name;
+  scene.source = checkpoint.scene_file;
+  scene.sim.smoothing_length = checkpoint.smoothing_length;
+  return scene;
+}
+
+/// --threads, at most one per core: the results are bit-identical for any count, and more
+/// threads than cores only wait on each other.
+int capped_threads(int requested) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores > 0 ? std::min(requested, static_cast<int>(cores)) : requested;
+}
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+Run::Run(const Options& options) : options_(options) {
+  // A resumed run starts from its checkpoint, read whole and checked before the run's
+  // folder is touched.
+  if (options_.resume) checkpoint_ = sph::io::read_checkpoint(options_.out / "checkpoint.bin");
+  load_scene();
+  check_outputs();
+}
+
+Run::~Run() = default;
+
+/// The scene and the simulation: every input error is reported before anything is written.
+void Run::load_scene() {
+  scene_ = checkpoint_
+               ? resumed_scene(*checkpoint_, options_)
+               : sph::scene::load_scene(options_.scene_file, options_.overrides, check_memory);
+  if (options_.threads) scene_.sim.threads = capped_threads(*options_.threads);
+  try {
+    if (checkpoint_) {
+      sim_ = std::make_unique<sph::Simulation>(scene_.sim, std::move(checkpoint_->state));
+    } else {
+      sim_ = std::make_unique<sph::Simulation>(scene_.sim, sph::scene::make_particles(scene_));
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(
+        (checkpoint_ ? options_.out / "checkpoint.bin" : options_.scene_file).string() + ": " +
+        e.what());
+  }
+  particle_count_ = sim_->particles().size();
+
+  // What the command line set, or for a resumed run what its checkpoint kept.
+  const sph::io::RunSettings* kept = checkpoint_ ? &checkpoint_->settings : nullptr;
+  settings_.render = kept ? kept->render : options_.render;
+  settings_.max_steps = options_.steps ? *options_.steps : kept ? kept->max_steps : -1;
+  settings_.checkpoint_every = options_.checkpoint_every ? *options_.checkpoint_every
+                               : kept                    ? kept->checkpoint_every
+                                                         : 0.0;
+  settings_.vtk_every = options_.vtk_every ? *options_.vtk_every : kept ? kept->vtk_every : 0;
+  if (settings_.max_steps >= 0) max_steps_ = settings_.max_steps;
+  render_ = settings_.render;
+#ifndef SPH_HAVE_RENDER
+  if (render_ && !options_.quiet) {
+    std::fprintf(stderr,
+                 "sph-render: built without the renderer (SPH_BUILD_RENDER=OFF): "
+                 "no frames are written\n");
+  }
+  render_ = false;
+#endif
+}
+
+/// What the outputs need, checked while nothing is written: a bad name here must not cost
+/// the user an earlier run that --force would replace.
+void Run::check_outputs() const {
+  const std::string where = scene_.source.string() + ": ";
+  if (!render_ && scene_.output.video) {
+    throw UsageError("output.video needs frames: drop --no-render (or output.video)");
+  }
+#ifdef SPH_HAVE_RENDER
+  if (render_) (void)frame_settings(scene_, 0.0);
+#endif
+  if (!scene_.output.video) return;
+  const std::string problem = sph::io::output_name_problem(scene_.output.video_name);
+  if (!problem.empty()) throw UsageError(where + "output.video_name: " + problem);
+  if (!find_on_path("ffmpeg")) {
+    throw UsageError(where +
+                     "output.video: ffmpeg not found on PATH (install it, or drop --video)");
+  }
+  if (!find_script("make-video.sh")) {
+    throw UsageError(where + "output.video: scripts/make-video.sh not found");
+  }
+}
+
+int Run::execute() {
+  open_outputs();
+  try {
+    return finish(step_loop());
+  } catch (const std::exception& e) {
+    // run.json must not go on saying "running" for a run that ended here.
+    summary_.status = "failed";
+    summary_.message = e.what();
+    try {
+      sph::io::write_run_summary(options_.out / "run.json", summary_);
+    } catch (const std::exception&) {
+      // the error that got us here is the one to report
+    }
+    throw;
+  }
+}
+
+/// The output folder, locked: a fresh one, or the resumed run's, cut back to the checkpoint
+/// (the CSV is checked against it first, so a mismatch changes nothing).
+void Run::open_outputs() {
+  if (checkpoint_) {
+    lock_ = sph::io::OutputLock(options_.out);
+    csv_.emplace(options_.out / "diagnostics.csv", checkpoint_->outputs.csv_rows,
+                 checkpoint_->outputs.last_csv_step);
+    sph::io::discard_outputs_after(options_.out, sim_->step_count(), checkpoint_->outputs,
+                                   scene_.output.dump_every);
+    // A video of the run as it was would no longer match: only the one this run makes.
+    if (scene_.output.video) sph::io::remove_output_file(options_.out, scene_.output.video_name);
+  } else {
+    lock_ = sph::io::prepare_output_dir(options_.out, options_.force);
+    csv_.emplace(options_.out / "diagnostics.csv");
+  }
+  fill_summary_header();
+  sph::io::write_run_summary(options_.out / "run.json", summary_);
+}
+
+void Run::fill_summary_header() {
+  summary_.scene_name = scene_.name;
+  summary_.scene_file = checkpoint_ ? checkpoint_->scene_file
+                                    : fs::absolute(options_.scene_file).lexically_normal().string();
+  summary_.scene_toml = sph::scene::to_toml(scene_);
+  summary_.particles = static_cast<std::int64_t>(particle_count_);
+  summary_.total_mass = fluid_mass(sim_->particles());
+  summary_.t_end = scene_.sim.time.t_end;
+  summary_.threads = sim_->threads();
+  summary_.pair_sweeps = sph::sweeps::name(sph::sweeps::best_isa());
+  summary_.terms = sim_->active_terms();
+  const sph::MomentumBudget budget = sph::momentum_budget(summary_.terms, scene_.sim);
+  summary_.momentum_conserved = budget.conserved;
+  summary_.momentum_note = budget.note;
+  summary_.fps = render_ ? scene_.output.fps : 0.0;
+}
+
+/// The step-0 outputs (or, resumed, the writers set where the checkpoint left them).
+void Run::write_initial_outputs() {
+  // The step-0 row: drifts are relative to it (and the frames' colour range derives from it).
+  const sph::Simulation& sim = *sim_;
+  initial_ = checkpoint_ ? checkpoint_->initial : sim.diagnostics();
+  momentum_norm_ =
+      checkpoint_ ? checkpoint_->momentum_scale : std::max(momentum_scale(sim.particles()), 1e-300);
+#ifdef SPH_HAVE_RENDER
+  if (render_) {
+    frames_ = std::make_unique<FrameOutput>(scene_, options_.out, initial_.max_speed);
+    if (checkpoint_) frames_->restore(checkpoint_->outputs);
+  }
+#endif
+  if (settings_.vtk_every > 0) {
+    vtk_.emplace(options_.out,
+                 checkpoint_ ? checkpoint_->outputs.vtk : std::vector<sph::io::VtkStep>{});
+  }
+  last_row_ = initial_;
+  if (checkpoint_) {
+    // The last row the checkpointed run wrote; its values matter only if it is this state's.
+    if (checkpoint_->outputs.last_csv_step == sim.step_count()) last_row_ = sim.diagnostics();
+    last_row_.step = checkpoint_->outputs.last_csv_step;
+    if (vtk_) vtk_->write_collection();
+  } else {
+    csv_->write(initial_);
+    sph::io::write_particle_dump(sph::io::particle_dump_path(options_.out, 0), sim.particles());
+    if (vtk_) vtk_->write(sim.particles(), 0, sim.time());
+#ifdef SPH_HAVE_RENDER
+    if (frames_) frames_->maybe_render(sim);
+#endif
+  }
+  previous_wall_ = checkpoint_ ? checkpoint_->wall_seconds : 0.0;
+  if (checkpoint_ && !options_.quiet) {
+    std::printf("%s: resuming at step %lld, t = %.6g\n", scene_.name.c_str(),
+                static_cast<long long>(sim.step_count()), sim.time());
+  }
+}
+
+/// Everything --resume needs to go on from this state, as the outputs stand now: queued
+/// frames are written first, so the checkpoint counts none that failed.
+void Run::save_checkpoint(double wall_seconds) {
+  sph::io::Checkpoint c;
+#ifdef SPH_HAVE_RENDER
+  if (frames_) {
+    frames_->drain();
+    frames_->save(c.outputs);
+  }
+#endif
+  c.scene_toml = summary_.scene_toml;
+  c.scene_name = scene_.name;
+  c.scene_file = summary_.scene_file;
+  c.smoothing_length = scene_.sim.smoothing_length;
+  c.state = sim_->state();
+  c.initial = initial_;
+  c.momentum_scale = momentum_norm_;
+  c.wall_seconds = wall_seconds;
+  c.settings = settings_;
+  c.outputs.csv_rows = csv_->rows();
+  c.outputs.last_csv_step = last_row_.step;
+  if (vtk_) c.outputs.vtk = vtk_->steps();
+  sph::io::write_checkpoint(options_.out / "checkpoint.bin", c);
+}
+
+double Run::elapsed() const {
+  return now_seconds() - start_;
+}
+
+/// Steps until t_end, --steps, a signal or divergence; returns whether it diverged.
+bool Run::step_loop() {
+  write_initial_outputs();
+  sph::Simulation& sim = *sim_;
+  // Checkpoints at multiples of --checkpoint-every in simulated time.
+  const double every = settings_.checkpoint_every;
+  const auto next_checkpoint_after = [every](double t) {
+    return (std::floor(t / every * (1.0 + 1e-12)) + 1.0) * every;
+  };
+  next_checkpoint_ = every > 0 ? next_checkpoint_after(sim.time()) : 0.0;
+
+  interrupts_.emplace();
+  Progress progress(!options_.quiet, scene_.sim.time.t_end, max_steps_);
+  start_ = now_seconds();
+  const double t_end = scene_.sim.time.t_end;
+  const auto finished = [&] {
+    if (max_steps_ && sim.step_count() >= *max_steps_) return true;
+    return sim.time() >= t_end * (1.0 - 1e-12);
+  };
+  bool diverged = false;
+  while (!finished() && interrupt_signal() == 0) {
+    if (sim.step() != sph::StepStatus::ok) {
+      diverged = true;
+      break;
+    }
+    const bool last = finished();
+    write_step_outputs(last);
+    if (every > 0 && !last && sim.time() >= next_checkpoint_ * (1.0 - 1e-12)) {
+      save_checkpoint(previous_wall_ + elapsed());
+      next_checkpoint_ = next_checkpoint_after(sim.time());
+    }
+    progress.update(sim, previous_wall_ + elapsed(), particle_count_);
+  }
+  wall_ = previous_wall_ + elapsed();
+  progress.done();
+  // Interrupted: the state to resume from, taken before the final row, dump and frame
+  // (which a resumed run drops again, as the uninterrupted run has none of them).
+  if (!diverged && interrupt_signal() != 0) save_checkpoint(wall_);
+  return diverged;
+}
+
+/// The CSV row, dump, .vtp file and frame a step is due to write.
+void Run::write_step_outputs(bool last) {
+  const sph::Simulation& sim = *sim_;
+  const std::int64_t step = sim.step_count();
+  if (step % scene_.output.csv_every == 0 || last) {
+    last_row_ = sim.diagnostics();
+    csv_->write(last_row_);
+  }
+  const int dump_every = scene_.output.dump_every;
+  if (dump_every > 0 && step % dump_every == 0 && !last) {
+    sph::io::write_particle_dump(sph::io::particle_dump_path(options_.out, step), sim.particles());
+  }
+  if (vtk_ && step % settings_.vtk_every == 0 && !last) {
+    vtk_->write(sim.particles(), step, sim.time());
+  }
+#ifdef SPH_HAVE_RENDER
+  if (frames_) frames_->maybe_render(sim);
+#endif
+}
+
+/// How it ended: the final outputs, run.json, the summary, then the charts and video.
+int Run::finish(bool diverged) {
+  const sph::Simulation& sim = *sim_;
+  int exit_code = kExitOk;
+  if (diverged) {
+    summary_.status = "diverged";
+    summary_.message = sim.divergence_reason();
+    exit_code = kExitDiverged;
+    std::fprintf(stderr, "sph-render: diverged at %s\n", sim.divergence_reason().c_str());
+  } else {
+    if (last_row_.step != sim.step_count()) {
+      last_row_ = sim.diagnostics();
+      csv_->write(last_row_);
+    }
+    sph::io::write_particle_dump(sph::io::particle_dump_path(options_.out, sim.step_count()),
+                                 sim.particles());
+    if (vtk_) vtk_->write(sim.particles(), sim.step_count(), sim.time());
+#ifdef SPH_HAVE_RENDER
+    if (frames_) frames_->final_frame(sim);
+#endif
+    const int signal_number = interrupt_signal();
+    if (signal_number != 0) {
+      summary_.status = "interrupted";
+      summary_.message = signal_number == SIGINT ? "SIGINT" : "SIGTERM";
+      exit_code = 128 + signal_number;
+    } else {
+      // "completed" once the video, if one is asked for, is made too (run_helpers).
+      summary_.status = scene_.output.video && render_ ? "running" : "completed";
+    }
+  }
+#ifdef SPH_HAVE_RENDER
+  if (frames_) {
+    frames_->finish();
+    summary_.frames = frames_->frames();
+  }
+#endif
+  fill_summary_totals();
+  sph::io::write_run_summary(options_.out / "run.json", summary_);
+  if (!options_.quiet) print_summary(summary_, last_row_.dissipated_energy);
+  return run_helpers(exit_code);
+}
+
+void Run::fill_summary_totals() {
+  const sph::Simulation& sim = *sim_;
+  summary_.steps = sim.step_count();
+  summary_.time = sim.time();
+  summary_.last_dt = sim.last_dt();
+  summary_.wall_seconds = wall_;
+  summary_.particle_steps_per_second = wall_ > 0 ? static_cast<double>(particle_count_) *
+                                                       static_cast<double>(sim.step_count()) / wall_
+                                                 : 0.0;
+  summary_.force_evaluations = sim.force_evaluations();
+  summary_.steps_with_force_violations = sim.steps_with_violations();
+  summary_.relative_energy_drift = (last_row_.total_energy - initial_.total_energy) /
+                                   std::max(std::abs(initial_.total_energy), 1e-300);
+  // Where walls or gravity act the fluid may start at rest: then the scale is the larger
+  // of the initial and the final sum m |v|.
+  const double momentum_denominator =
+      summary_.momentum_conserved ? momentum_norm_
+                                  : std::max(momentum_norm_, momentum_scale(sim.particles()));
+  summary_.relative_momentum_drift = std::hypot(last_row_.momentum_x - initial_.momentum_x,
+                                                last_row_.momentum_y - initial_.momentum_y) /
+                                     momentum_denominator;
+  summary_.peak_resident_bytes = sph::app::peak_resident_bytes();
+}
+
+/// Charts and video; a chart's failure is reported but keeps the run's status.
+int Run::run_helpers(int exit_code) {
+  if (options_.plot && interrupt_signal() == 0) {
+    if (const auto script = find_script("plot-diagnostics")) {
+      if (run_helper(*script, {options_.out.string()}, options_.quiet).status != 0) {
+        std::fprintf(stderr,
+                     "sph-render: warning: scripts/plot-diagnostics failed; "
+                     "diagnostics.png not written\n");
+      }
+    } else {
+      std::fprintf(stderr, "sph-render: warning: scripts/plot-diagnostics not found\n");
+    }
+  }
+  if (summary_.status == "running") exit_code = encode_video();
+  return exit_code;
+}
+
+/// make-video.sh on the frames; run.json says "completed" only once the video is made.
+int Run::encode_video() {
+  int exit_code = kExitOk;
+  const int before = interrupt_signal();
+  HelperResult result;
+  if (before == 0) {
+    const auto script = find_script("make-video.sh");
+    if (!script) throw sph::io::IoError(options_.out, "scripts/make-video.sh not found");
+    result = run_helper(*script,
+                        {options_.out.string(), (options_.out / scene_.output.video_name).string()},
+                        options_.quiet);
+  }
+  const int signal_number = before != 0 ? before : result.signal;
+  if (signal_number != 0) {
+    summary_.status = "interrupted";
+    summary_.message =
+        std::string(signal_number == SIGINT ? "SIGINT" : "SIGTERM") + " while encoding the video";
+    exit_code = 128 + signal_number;
+  } else if (result.status != 0) {
+    summary_.status = "failed";
+    summary_.message =
+        "video encoding failed (make-video.sh exit " + std::to_string(result.status) + ")";
+    std::fprintf(stderr, "sph-render: %s\n", summary_.message.c_str());
+    exit_code = kExitOutput;
+  } else {
+    summary_.status = "completed";
+  }
+  sph::io::write_run_summary(options_.out / "run.json", summary_);
+  return exit_code;
+}
+
+}  // namespace sph::app
