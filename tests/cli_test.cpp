@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "cli_helpers.hpp"
@@ -182,6 +184,13 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
            BadInput{"unknown --set", scene("taylor_green") + " --set fluid.nope=1", "fluid.nope"},
            BadInput{"unknown option", scene("taylor_green") + " --frobnicate", "--frobnicate"},
            BadInput{"bad --steps", scene("taylor_green") + " --steps many", "--steps"},
+           BadInput{"misspelt option", scene("taylor_green") + " --treads 2",
+                    "did you mean --threads?"},
+           BadInput{"--threads 0", scene("taylor_green") + " --threads 0", "--threads"},
+           BadInput{"--threads -1", scene("taylor_green") + " --threads -1", "--threads"},
+           BadInput{"--threads 1025", scene("taylor_green") + " --threads 1025", "--threads"},
+           BadInput{"--threads 2^32+1", scene("taylor_green") + " --threads 4294967297",
+                    "4294967297"},
        }) {
     std::string dir_name = std::string("bad_") + c.name;
     for (char& ch : dir_name) {
@@ -194,6 +203,18 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
     EXPECT_EQ(count_lines(r.output), 1) << c.name << ": " << r.output;
     EXPECT_FALSE(fs::exists(out)) << c.name;
   }
+}
+
+// --threads beyond the machine's cores runs on at most the cores (the results are
+// bit-identical for any count): run.json's threads is between 1 and the core count.
+TEST(Cli, ThreadsAreCappedToTheCores) {
+  const fs::path out = fresh_dir("threads_capped");
+  const Result r = run(scene("taylor_green") + " --out " + out.string() +
+                       " --steps 1 --threads 1024 --no-render --no-plot --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double threads = json_number(read(out / "run.json"), "threads");
+  EXPECT_GE(threads, 1.0);
+  EXPECT_LE(threads, static_cast<double>(std::max(1u, std::thread::hardware_concurrency())));
 }
 
 // An existing, non-empty output folder is refused (exit 4) and left as it was; --force
