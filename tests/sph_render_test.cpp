@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "app/helpers.hpp"
+#include "app/interrupt.hpp"
 #include "app/options.hpp"
 #include "io/io_error.hpp"
 #include "io/output_dir.hpp"
@@ -186,6 +189,44 @@ TEST(SphRender, ResumeRefusesOptionsThatChangeTheRun) {
   const Call r = call({"--resume", "/nonexistent", "--steps", "3", "--threads", "1", "-q"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/checkpoint.bin"), std::string::npos) << r.err;
+}
+
+// A signal noted in one run does not stop the next: each scope starts clear, and gives the
+// previous handlers back when it ends.
+TEST(Interrupt, EachScopeStartsClearAndRestoresTheHandlers) {
+  {
+    const sph::app::InterruptScope scope;
+    EXPECT_EQ(sph::app::interrupt_signal(), 0);
+    std::raise(SIGTERM);
+    EXPECT_EQ(sph::app::interrupt_signal(), SIGTERM);
+  }
+  struct sigaction now {};
+  sigaction(SIGTERM, nullptr, &now);
+  EXPECT_EQ(now.sa_handler, SIG_DFL);
+  const sph::app::InterruptScope again;
+  EXPECT_EQ(sph::app::interrupt_signal(), 0);
+}
+
+// Helpers get their arguments as they are (no shell reads them), and --quiet sends their
+// stdout to /dev/null.
+TEST(Helpers, ArgumentsReachTheProgramAsTheyAreAndQuietSilencesIt) {
+  const auto echo = sph::app::find_on_path("echo");
+  ASSERT_TRUE(echo.has_value());
+  ::testing::internal::CaptureStdout();
+  const auto loud =
+      sph::app::run_helper(*echo, {"it's;touch hostile_helper_FILE;", "$HOME"}, false);
+  const std::string printed = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(loud.status, 0);
+  EXPECT_EQ(printed, "it's;touch hostile_helper_FILE; $HOME\n");
+  EXPECT_FALSE(fs::exists("hostile_helper_FILE"));
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(sph::app::run_helper(*echo, {"quiet"}, true).status, 0);
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(sph::app::run_helper("/nonexistent/program", {}, false).status, 127);
+  const auto f = sph::app::find_on_path("false");
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(sph::app::run_helper(*f, {}, false).status, 1);
+  EXPECT_FALSE(sph::app::find_on_path("no-such-program-on-any-path").has_value());
 }
 
 TEST(Options, EditDistanceAndNearestOption) {

@@ -54,13 +54,15 @@ HelperResult run_helper(const fs::path& program, const std::vector<std::string>&
     result.status = 127;
     return result;
   }
+  // A signal taken after the start (before or while waiting: waitpid returns EINTR) is
+  // passed on, and the child still waited for. One noted before the start is not: an
+  // interrupted run still gets its chart, and a second Ctrl-C ends everything at once.
+  const int before = interrupt_signal();
   int status = 0;
   bool forwarded = false;
   for (;;) {
-    // A signal taken before or while waiting (waitpid returns EINTR): the child gets it
-    // too, and is still waited for.
     const int signal_number = interrupt_signal();
-    if (signal_number != 0 && !forwarded) {
+    if (before == 0 && signal_number != 0 && !forwarded) {
       kill(child, signal_number);
       forwarded = true;
     }
@@ -70,7 +72,7 @@ HelperResult run_helper(const fs::path& program, const std::vector<std::string>&
       return result;
     }
   }
-  result.signal = interrupt_signal();
+  result.signal = before == 0 ? interrupt_signal() : 0;
   if (WIFEXITED(status)) {
     result.status = WEXITSTATUS(status);
   } else {

@@ -18,9 +18,9 @@ struct HelperResult {
 };
 
 /// Starts `program` with `args` (posix_spawn, same process group, so a terminal's Ctrl-C
-/// reaches it too) and waits for it. With `quiet`, its stdout goes to /dev/null. A SIGINT
-/// or SIGTERM this process gets meanwhile (see interrupt.hpp) is passed on to the child,
-/// which is still waited for.
+/// reaches it too) and waits for it. With `quiet`, its stdout goes to /dev/null (through
+/// the spawn's file actions). A SIGINT or SIGTERM this process gets meanwhile (see
+/// interrupt.hpp) is passed on to the child, which is still waited for.
 HelperResult run_helper(const std::filesystem::path& program, const std::vector<std::string>& args,
                         bool quiet);
 

@@ -402,7 +402,7 @@ void Run::fill_summary_totals() {
 
 /// Charts and video; a chart's failure is reported but keeps the run's status.
 int Run::run_helpers(int exit_code) {
-  if (options_.plot && interrupt_signal() == 0) {
+  if (options_.plot) {
     if (const auto script = find_script("plot-diagnostics")) {
       if (run_helper(*script, {options_.out.string()}, options_.quiet).status != 0) {
         std::fprintf(stderr,
