@@ -442,6 +442,22 @@ std::optional<std::string> slurp(const fs::path& path) {
   return text.str();
 }
 
+/// The resolved scene's text (scene::to_toml, one key a line) without its `t_end = ` line.
+std::string without_end_time(std::string_view toml) {
+  std::string kept;
+  kept.reserve(toml.size());
+  while (!toml.empty()) {
+    const std::size_t end = std::min(toml.find('\n'), toml.size());
+    const std::string_view line = toml.substr(0, end);
+    if (!line.starts_with("t_end = ")) {
+      kept += line;
+      kept += '\n';
+    }
+    toml.remove_prefix(std::min(end + 1, toml.size()));
+  }
+  return kept;
+}
+
 }  // namespace
 
 Checkpoint read_run_checkpoint(const fs::path& dir) {
@@ -464,8 +480,10 @@ Checkpoint read_run_checkpoint(const fs::path& dir) {
     refuse("it is of scene \"" + checkpoint.scene_name + "\", " + summary_path.string() +
            " of scene \"" + scene_name + "\"");
   }
-  if (fnv1a64(scene_toml) != fnv1a64(checkpoint.scene_toml) ||
-      scene_toml != checkpoint.scene_toml) {
+  // `--resume --t-end T` extends a run: the end time is the one setting a resume may change,
+  // and run.json holds the new one from the resumed run's start, its checkpoint only from
+  // the next save. Every other line of the resolved scene must be the same.
+  if (without_end_time(scene_toml) != without_end_time(checkpoint.scene_toml)) {
     refuse("its resolved scene differs from the one in " + summary_path.string());
   }
   return checkpoint;
