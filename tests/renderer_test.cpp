@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
@@ -407,6 +408,74 @@ TEST(Renderer, RejectsBadSettingsAndInput) {
   EXPECT_THROW(r.render(input_of(l)), std::invalid_argument);
   EXPECT_FALSE(r.range().has_value());
   EXPECT_NE(r.gl_renderer().find("llvmpipe"), std::string::npos) << r.gl_renderer();
+}
+
+// check_settings needs no GL context: every problem the constructor refuses is named before
+// a context exists (the app calls it before it touches the output folder), and the
+// constructor throws that same message.
+TEST(Renderer, CheckSettingsNamesEachProblemWithoutAContext) {
+  EXPECT_EQ(check_settings(RenderSettings{}), "");
+  const auto problem = [](auto change) {
+    RenderSettings s;
+    change(s);
+    return check_settings(s);
+  };
+  EXPECT_NE(problem([](RenderSettings& s) { s.width = 513; }).find("even"), std::string::npos);
+  EXPECT_NE(problem([](RenderSettings& s) { s.height = 62; }).find("[64, 8192]"),
+            std::string::npos);
+  EXPECT_NE(problem([](RenderSettings& s) { s.width = 8194; }), "");
+  EXPECT_NE(problem([](RenderSettings& s) { s.mode = static_cast<Mode>(7); }).find("mode"),
+            std::string::npos);
+  EXPECT_NE(
+      problem([](RenderSettings& s) { s.quantity = static_cast<Quantity>(9); }).find("quantity"),
+      std::string::npos);
+  EXPECT_NE(problem([](RenderSettings& s) { s.colormap = "rainbow"; }).find("viridis"),
+            std::string::npos);  // the known maps are listed
+  const double inf = std::numeric_limits<double>::infinity();
+  const double max = std::numeric_limits<double>::max();
+  for (const auto& [lo, hi] : {std::pair{1.0, 1.0}, std::pair{2.0, 1.0}, std::pair{0.0, inf},
+                               std::pair{-max, max}, std::pair{0.0, std::nan("")}}) {
+    EXPECT_NE(problem([&](RenderSettings& s) {
+                s.has_range = true;
+                s.range_min = lo;
+                s.range_max = hi;
+              }).find("colour range"),
+              std::string::npos)
+        << lo << " " << hi;
+  }
+  EXPECT_EQ(problem([](RenderSettings& s) {
+              s.has_range = true;
+              s.range_min = 0.0;
+              s.range_max = 1e-320;  // tiny but finite and ordered: the bar copes
+            }),
+            "");
+  EXPECT_NE(problem([](RenderSettings& s) { s.rest_density = 0.0; }), "");
+  RenderSettings bad;
+  bad.width = 100;
+  bad.height = 66;
+  bad.colormap = "rainbow";
+  try {
+    Renderer r(bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), check_settings(bad));
+  }
+}
+
+// A colour range far narrower than the doubles resolve ([0, 1e-320]: the tick search once
+// spun ~1e12 times) still renders, with a bar labelled at its two ends.
+TEST(Renderer, SubnormalColourRangeRenders) {
+  const Lattice l = square_lattice(8, 8);
+  RenderSettings s;
+  s.width = 256;
+  s.height = 256;
+  s.has_range = true;
+  s.range_min = 0.0;
+  s.range_max = 1e-320;
+  Renderer r(s);
+  const Image image = r.render(input_of(l));
+  EXPECT_EQ(image.width, 256);
+  EXPECT_EQ(*r.range(), (std::pair{0.0, 1e-320}));
 }
 
 TEST(Renderer, MissingShadersAreAClearError) {

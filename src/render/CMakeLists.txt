@@ -1,6 +1,6 @@
 # sph_render: OSMesa renderer (headless OpenGL 3.3 core on llvmpipe), PNG I/O, image diff.
-# It links sph_core only for the particle types (sph::Particles; no core function is called)
-# and never depends on sph_scene.
+# It links sph_core for the particle types (sph::Particles) and the equation of state that
+# bounds the colour range (color_range.cpp), and never depends on sph_scene.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
@@ -9,10 +9,13 @@ find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(sph_render
+  color_range.cpp
+  colorbar_layout.cpp
   colormap.cpp
   colormap_data.cpp
   frame_schedule.cpp
   frame_writer.cpp
+  gl_program.cpp
   image_diff.cpp
   png_io.cpp
   renderer.cpp

@@ -46,17 +46,21 @@ std::string_view to_string(Quantity quantity);
 std::optional<Mode> parse_mode(std::string_view name);
 std::optional<Quantity> parse_quantity(std::string_view name);
 
+/// Bounds of RenderSettings::width and height [pixels].
+inline constexpr int min_frame_size = 64;
+inline constexpr int max_frame_size = 8192;
+
 /// Settings fixed for a whole run.
 struct RenderSettings {
-  int width = 512;   ///< whole frame [pixels], even (H.264 yuv420p), >= 64
-  int height = 512;  ///< whole frame [pixels], even, >= 64
+  int width = 512;   ///< whole frame [pixels], even (H.264 yuv420p), in [64, 8192]
+  int height = 512;  ///< whole frame [pixels], even, in [64, 8192]
   Mode mode = Mode::field;
   Quantity quantity = Quantity::density;
   /// Colour map name (see colormap_names()); empty: "coolwarm" (diverging, centred on
   /// rest_density) for density, "viridis" for everything else.
   std::string colormap;
-  /// Use [range_min, range_max] as the colour range; otherwise it is chosen from the first
-  /// frame rendered (see Renderer::range) and kept for the run.
+  /// Use [range_min, range_max] (finite, min < max) as the colour range; otherwise it is
+  /// chosen from the first frame rendered (see Renderer::range) and kept for the run.
   bool has_range = false;
   double range_min = 0.0;     ///< value at the bottom of the colour map [quantity's unit]
   double range_max = 1.0;     ///< value at the top of the colour map [quantity's unit]
@@ -71,6 +75,14 @@ struct RenderSettings {
   /// TrueType font of the labels; empty: $SPH_FONT, else DejaVuSans from fonts-dejavu-core.
   std::filesystem::path font;
 };
+
+/// The first problem found with `settings`, as a sentence, or "" if they are good: the
+/// frame size (even, in [min_frame_size, max_frame_size]), the mode and quantity (known
+/// enumerators), the range (finite ends and span, min < max, when has_range), rest_density
+/// (positive, finite) and the colour map's name (empty or known). Needs no GL context, so a
+/// caller can refuse bad settings before it creates anything; Renderer's constructor throws
+/// this message as std::invalid_argument.
+std::string check_settings(const RenderSettings& settings);
 
 /// One frame's input. The particles are only read during render().
 struct FrameInput {
@@ -99,7 +111,7 @@ struct PixelRect {
 class Renderer {
  public:
   /// Creates the GL context and compiles the shaders. Throws std::invalid_argument for bad
-  /// settings (odd or tiny size, unknown colour map, inconsistent range) and
+  /// settings (check_settings's message) and
   /// std::runtime_error if OSMesa, a shader or the font cannot be loaded.
   explicit Renderer(const RenderSettings& settings);
   ~Renderer();
@@ -112,11 +124,12 @@ class Renderer {
   Image render(const FrameInput& frame);
 
   /// The colour range [min, max] in the quantity's unit: from the settings, else from the
-  /// first frame's fluid particles: density with a diverging map: rho0 -/+ max |rho_j - rho0|
-  /// (at least 1e-3 rho0); speed: [0, max |v_j|] (max 1 if all are at rest); otherwise
-  /// [min, max] of the values (+/- max(1e-3 |A|, 1e-12) if they are all equal). Chosen ends
-  /// are rounded outward to two significant digits of the span (0.00999 -> 0.010). nullopt
-  /// before the first frame when the settings give none.
+  /// first frame's fluid particles (rounded_color_range in color_range.hpp): density with a
+  /// diverging map: rho0 -/+ max |rho_j - rho0| (at least 1e-3 rho0); speed: [0, max |v_j|]
+  /// (max 1 if all are at rest); otherwise [min, max] of the values (+/- max(1e-3 |A|,
+  /// 1e-12) if they are all equal). Chosen ends are rounded outward to two significant
+  /// digits of the span (0.00999 -> 0.010). nullopt before the first frame when the settings
+  /// give none.
   std::optional<std::pair<double, double>> range() const;
 
   /// Where the field is drawn in the image: pixel (px, py) of this rectangle shows box
