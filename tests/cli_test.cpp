@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -92,12 +93,10 @@ TEST(Cli, ParticleDumps) {
   EXPECT_EQ(count_lines(dump), 2901);  // header + 50 x 58 hex lattice
 }
 
-// The top-level number `key` of run.json (its writer puts one key per line).
+// The top-level number `key` of run.json, -1 if it has none.
 double json_number(const std::string& summary, const std::string& key) {
-  const std::string tag = "\"" + key + "\": ";
-  const std::size_t at = summary.find(tag);
-  if (at == std::string::npos) return -1.0;
-  return std::stod(summary.substr(at + tag.size()));
+  const auto json = nlohmann::json::parse(summary);
+  return json.contains(key) ? json[key].get<double>() : -1.0;
 }
 
 // run.json reports the speed and the memory of the run: ns per particle-step is the inverse
@@ -226,9 +225,7 @@ TEST(Cli, DivergedRunExitsThreeAndKeepsTheCsv) {
   EXPECT_NE(r.output.find("diverged at step"), std::string::npos) << r.output;
   const std::string summary = read(out / "run.json");
   EXPECT_NE(summary.find("\"status\": \"diverged\""), std::string::npos);
-  const auto steps_at = summary.find("\"steps\": ");
-  ASSERT_NE(steps_at, std::string::npos);
-  const int steps = std::stoi(summary.substr(steps_at + 9));
+  const auto steps = static_cast<int>(json_number(summary, "steps"));
   EXPECT_GT(steps, 0);
   EXPECT_EQ(count_lines(read(out / "diagnostics.csv")), 1 + steps);  // header + 0..steps-1
 }
@@ -252,9 +249,7 @@ TEST(Cli, RunSummaryHasTheTotalMass) {
                        " --steps 1 --no-render --no-plot --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string summary = read(out / "run.json");
-  const auto at = summary.find("\"total_mass\": ");
-  ASSERT_NE(at, std::string::npos) << summary;
-  EXPECT_NEAR(std::stod(summary.substr(at + 14)), 1.0, 0.01);
+  EXPECT_NEAR(json_number(summary, "total_mass"), 1.0, 0.01) << summary;
 }
 
 }  // namespace

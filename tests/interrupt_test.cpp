@@ -8,6 +8,7 @@
 #include <csignal>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -53,9 +54,10 @@ std::string joined(const std::vector<std::string>& args) {
   return text;
 }
 
-long json_integer(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\": ");
-  return at == std::string::npos ? -1 : std::stol(json.substr(at + key.size() + 4));
+// The top-level integer `key` of run.json, -1 if it has none.
+long json_integer(const std::string& summary, const std::string& key) {
+  const auto json = nlohmann::json::parse(summary);
+  return json.contains(key) ? json[key].get<long>() : -1;
 }
 
 /// Starts the long run and waits until it has written `rows` CSV rows.

@@ -2,6 +2,7 @@
 # output, and the replay of the inputs the fuzzer found (tests/fuzz-regressions).
 sph_add_test(simulation_state_test SOURCES simulation_state_test.cpp LIBS sph_core)
 sph_add_test(checkpoint_test SOURCES checkpoint_test.cpp LIBS sph_io)
+sph_add_test(run_summary_test SOURCES run_summary_test.cpp LIBS sph_io)
 foreach(test resume_test interrupt_test resources_test vtk_test)
   sph_add_test(${test} SOURCES ${test}.cpp LIBS sph_io)
   add_dependencies(${test} sph-render)

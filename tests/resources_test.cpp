@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -81,9 +82,7 @@ TEST(Resources, DiskFullWhileWritingTheCsvExitsFourKeepingCompleteRows) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << line;
   const std::string summary = read_file(out / "run.json");
   EXPECT_EQ(summary.substr(summary.size() - 2), "}\n");
-  const auto at = summary.find("\"particles\": ");
-  ASSERT_NE(at, std::string::npos);
-  const long particles = std::stol(summary.substr(at + 13));
+  const long particles = nlohmann::json::parse(summary).at("particles").get<long>();
   EXPECT_EQ(count_lines(read_file(out / "particles" / "particles_000000.csv")), particles + 1);
   expect_no_temporaries(out);
 }

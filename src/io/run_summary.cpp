@@ -1,99 +1,60 @@
 #include "run_summary.hpp"
 
-#include <cmath>
-#include <cstdio>
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "io_error.hpp"
 
 namespace sph::io {
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+nlohmann::ordered_json run_summary_json(const RunSummary& s) {
+  nlohmann::ordered_json j;
+  j["status"] = s.status;
+  j["message"] = s.message;
+  j["scene"] = s.scene_name;
+  j["scene_file"] = s.scene_file;
+  j["particles"] = s.particles;
+  j["total_mass"] = s.total_mass;
+  j["steps"] = s.steps;
+  j["time"] = s.time;
+  j["t_end"] = s.t_end;
+  j["last_dt"] = s.last_dt;
+  j["wall_seconds"] = s.wall_seconds;
+  j["particle_steps_per_second"] = s.particle_steps_per_second;
+  j["ns_per_particle_step"] =
+      s.particle_steps_per_second > 0 ? 1e9 / s.particle_steps_per_second : 0.0;
+  j["peak_resident_bytes"] = s.peak_resident_bytes;
+  j["peak_resident_bytes_per_particle"] =
+      s.particles > 0
+          ? static_cast<double>(s.peak_resident_bytes) / static_cast<double>(s.particles)
+          : 0.0;
+  j["threads"] = s.threads;
+  j["pair_sweeps"] = s.pair_sweeps;
+  j["force_evaluations"] = s.force_evaluations;
+  j["steps_with_force_violations"] = s.steps_with_force_violations;
+  j["relative_energy_drift"] = s.relative_energy_drift;
+  j["relative_momentum_drift"] = s.relative_momentum_drift;
+  j["momentum_conserved"] = s.momentum_conserved;
+  j["momentum_note"] = s.momentum_note;
+  j["fps"] = s.fps;
+  j["frames"] = s.frames;
+  nlohmann::ordered_json& terms = j["active_terms"];
+  terms["pressure"] = true;  // every run has the pressure term; the key stays for readers
+  terms["artificial_viscosity"] = s.terms.artificial_viscosity;
+  terms["continuity_density"] = s.terms.continuity_density;
+  terms["adaptive_time_step"] = s.terms.adaptive_time_step;
+  terms["walls"] = s.terms.walls;
+  terms["gravity"] = s.terms.gravity;
+  terms["particle_shifting"] = s.terms.particle_shifting;
+  j["scene_toml"] = s.scene_toml;
+  return j;
 }
 
-namespace {
-std::string number(double value) {
-  if (!std::isfinite(value)) return "null";  // JSON has no inf or nan
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-const char* boolean(bool value) {
-  return value ? "true" : "false";
-}
-}  // namespace
-
-void write_run_summary(const std::filesystem::path& path, const RunSummary& s) {
-  std::ostringstream j;
-  j << "{\n"
-    << "  \"status\": " << json_string(s.status) << ",\n"
-    << "  \"message\": " << json_string(s.message) << ",\n"
-    << "  \"scene\": " << json_string(s.scene_name) << ",\n"
-    << "  \"scene_file\": " << json_string(s.scene_file) << ",\n"
-    << "  \"particles\": " << s.particles << ",\n"
-    << "  \"total_mass\": " << number(s.total_mass) << ",\n"
-    << "  \"steps\": " << s.steps << ",\n"
-    << "  \"time\": " << number(s.time) << ",\n"
-    << "  \"t_end\": " << number(s.t_end) << ",\n"
-    << "  \"last_dt\": " << number(s.last_dt) << ",\n"
-    << "  \"wall_seconds\": " << number(s.wall_seconds) << ",\n"
-    << "  \"particle_steps_per_second\": " << number(s.particle_steps_per_second) << ",\n"
-    << "  \"ns_per_particle_step\": "
-    << number(s.particle_steps_per_second > 0 ? 1e9 / s.particle_steps_per_second : 0.0) << ",\n"
-    << "  \"peak_resident_bytes\": " << s.peak_resident_bytes << ",\n"
-    << "  \"peak_resident_bytes_per_particle\": "
-    << number(s.particles > 0
-                  ? static_cast<double>(s.peak_resident_bytes) / static_cast<double>(s.particles)
-                  : 0.0)
-    << ",\n"
-    << "  \"threads\": " << s.threads << ",\n"
-    << "  \"pair_sweeps\": " << json_string(s.pair_sweeps) << ",\n"
-    << "  \"force_evaluations\": " << s.force_evaluations << ",\n"
-    << "  \"steps_with_force_violations\": " << s.steps_with_force_violations << ",\n"
-    << "  \"relative_energy_drift\": " << number(s.relative_energy_drift) << ",\n"
-    << "  \"relative_momentum_drift\": " << number(s.relative_momentum_drift) << ",\n"
-    << "  \"momentum_conserved\": " << boolean(s.momentum_conserved) << ",\n"
-    << "  \"momentum_note\": " << json_string(s.momentum_note) << ",\n"
-    << "  \"fps\": " << number(s.fps) << ",\n"
-    << "  \"frames\": " << s.frames << ",\n"
-    << "  \"active_terms\": {\"pressure\": " << boolean(s.terms.pressure)
-    << ", \"artificial_viscosity\": " << boolean(s.terms.artificial_viscosity)
-    << ", \"continuity_density\": " << boolean(s.terms.continuity_density)
-    << ", \"adaptive_time_step\": " << boolean(s.terms.adaptive_time_step)
-    << ", \"walls\": " << boolean(s.terms.walls) << ", \"gravity\": " << boolean(s.terms.gravity)
-    << ", \"particle_shifting\": " << boolean(s.terms.particle_shifting) << "},\n"
-    << "  \"scene_toml\": " << json_string(s.scene_toml) << "\n"
-    << "}\n";
-  write_file_atomically(path, j.str());
+void write_run_summary(const std::filesystem::path& path, const RunSummary& summary) {
+  // nlohmann writes non-finite numbers as null and, with `replace`, bytes that are not
+  // UTF-8 (a path from the file system, say) as U+FFFD instead of throwing.
+  const std::string text = run_summary_json(summary).dump(
+      2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  write_file_atomically(path, text + "\n");
 }
 
 }  // namespace sph::io

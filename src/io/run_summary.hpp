@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 #include "sph/simulation.hpp"
@@ -40,10 +41,14 @@ struct RunSummary {
   ActiveTerms terms;
 };
 
-/// Writes run.json atomically. Throws IoError.
-void write_run_summary(const std::filesystem::path& path, const RunSummary& summary);
+/// run.json's object: every field under its key, in a fixed order, plus the derived
+/// ns_per_particle_step and peak_resident_bytes_per_particle. Numbers that are not finite
+/// are null (JSON has no inf or nan).
+nlohmann::ordered_json run_summary_json(const RunSummary& summary);
 
-/// JSON string literal of `text` (quotes and escapes included).
-std::string json_string(const std::string& text);
+/// Writes run.json atomically: run_summary_json indented by 2, one top-level key a line,
+/// doubles in the shortest form that reads back to the same bits, strings as UTF-8 (bytes
+/// that are not UTF-8 become U+FFFD). Throws IoError.
+void write_run_summary(const std::filesystem::path& path, const RunSummary& summary);
 
 }  // namespace sph::io
