@@ -1,7 +1,5 @@
 #include "app/frame_output.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -9,28 +7,12 @@
 
 #include "app/options.hpp"
 #include "io/io_error.hpp"
+#include "render/color_range.hpp"
 #include "render/colormap.hpp"
-#include "sph/eos.hpp"
 
 namespace fs = std::filesystem;
 
 namespace sph::app {
-
-// replaced by render/color_range.hpp at merge
-/// The default colour range of density and pressure, fixed for the run. A uniform initial
-/// density would give the first frame a degenerate range, so it comes from physics: in a
-/// weakly compressible flow |rho - rho0| / rho0 is at most of the order of the Mach number
-/// Ma = max|v| / c_s (c_s^2 = dp/drho at rho0; linear acoustics), so the range is
-/// rho0 (1 -+ Ma), at least -+0.1 %, and for pressure the EOS's image of it.
-std::pair<double, double> physical_range(const sph::scene::Scene& scene, double max_speed) {
-  const sph::EquationOfStateModel eos(scene.sim.fluid);
-  const double rho0 = scene.sim.fluid.rest_density;
-  const double mach = max_speed / std::sqrt(eos.sound_speed_squared(rho0));
-  const double half_width = std::max(mach, 1e-3);
-  const double low = rho0 * (1.0 - half_width), high = rho0 * (1.0 + half_width);
-  if (scene.output.color == "pressure") return {eos.pressure(low), eos.pressure(high)};
-  return {low, high};
-}
 
 sph::render::RenderSettings frame_settings(const sph::scene::Scene& scene,
                                            double initial_max_speed) {
@@ -57,12 +39,18 @@ sph::render::RenderSettings frame_settings(const sph::scene::Scene& scene,
   settings.has_range = scene.output.has_color_range;
   settings.range_min = scene.output.color_min;
   settings.range_max = scene.output.color_max;
-  if (!settings.has_range && scene.output.color != "speed") {
-    std::tie(settings.range_min, settings.range_max) = physical_range(scene, initial_max_speed);
-    settings.has_range = true;
+  if (!settings.has_range) {
+    if (const auto range =
+            sph::render::physical_color_range(*quantity, scene.sim.fluid, initial_max_speed)) {
+      std::tie(settings.range_min, settings.range_max) = *range;
+      settings.has_range = true;
+    }
   }
   settings.rest_density = scene.sim.fluid.rest_density;
   settings.label = scene.output.color;
+  if (const std::string problem = sph::render::check_settings(settings); !problem.empty()) {
+    throw UsageError(where + "[output]: " + problem);
+  }
   return settings;
 }
 
@@ -77,8 +65,7 @@ FrameOutput::FrameOutput(const sph::scene::Scene& scene, const fs::path& dir,
 
 void FrameOutput::maybe_render(const sph::Simulation& sim) {
   if (!schedule_->due(sim.time())) return;
-  while (schedule_->due(sim.time()))
-    schedule_->advance();  // a long step skips frames
+  schedule_->advance_past(sim.time());  // a long step skips frames
   render(sim);
 }
 
@@ -112,8 +99,7 @@ void FrameOutput::save(sph::io::OutputProgress& progress) const {
 
 void FrameOutput::restore(const sph::io::OutputProgress& progress) {
   frames_ = progress.frames;
-  while (schedule_->next_index() < progress.frame_schedule)
-    schedule_->advance();
+  schedule_->resume_at(progress.frame_schedule);
   last_time_ = progress.last_frame_time;
   if (progress.has_color_range && !renderer_->settings().has_range) {
     // The range the first frame chose, not one from the state resumed at.
