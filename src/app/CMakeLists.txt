@@ -14,11 +14,10 @@ install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/make-video.sh ${PROJECT_SOURCE_DI
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sph2d/scripts)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/sph2d)
 
-# --- rendering tools (owner: renderer) -----------------------------------------------------
+# The image comparison tool of the reference-frame tests.
 if(SPH_BUILD_RENDER)
   include(GNUInstallDirs)
   add_executable(sph-imgdiff imgdiff_main.cpp)
   target_link_libraries(sph-imgdiff PRIVATE sph::render sph_warnings)
   install(TARGETS sph-imgdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
-# --- end rendering tools -------------------------------------------------------------------
