@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""End-to-end speed of sph-render on the default scene (issue 5).
+"""End-to-end speed of sph-render on the default scene.
 
 Runs `sph-render --no-render` on assets/scenes/taylor_green.toml (summation density,
 isothermal EOS, no viscosity, leapfrog, diagnostics.csv row at every step) for each

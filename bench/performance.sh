@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 5's figures, rerun by one command: builds the release tree (scripts/build.sh), runs
+# docs/PERFORMANCE.md's figures, rerun by one command: builds the release tree (scripts/build.sh), runs
 # the Google Benchmark of the core's parts (build/bench/sph_bench) and the end-to-end
 # benchmark (bench/end_to_end.py: sph-render over N = 10k..1M with 1 and 2 threads), and
 # writes docs/PERFORMANCE.md with its charts and CSVs (bench/performance_report.py).

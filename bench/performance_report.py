@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""docs/PERFORMANCE.md and its charts from the benchmark CSVs (issue 5).
+"""docs/PERFORMANCE.md and its charts from the benchmark CSVs.
 
 Reads bench/end_to_end.py's CSV and, when given, sph_bench's Google Benchmark CSV; writes
 two charts (ns per particle-step against N; thread scaling) and the document, whose every
@@ -26,7 +26,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# The issue's targets (issue 5) and the peer figures it quotes for this machine.
+# The performance targets, and the peer figures (LAMMPS SPH on this kind of machine) they
+# are set against.
 TARGET_2T, TARGET_1T = 10e6, 5e6
 LAMMPS_1T, LAMMPS_2T = 2.7e6, 5.3e6
 RATIO_LIMIT, BYTES_LIMIT, SCALING_TARGET = 1.3, 200.0, 1.8
@@ -132,7 +133,7 @@ def main():
         ax.axhline(1e9 / rate, ls=":", color="grey")
         # At the right end, above the line: the curves fall with N, so they are lowest there.
         ax.text(max(r["particles"] for r in rows), 1e9 / rate,
-                name + " (issue 5, 160k) ", ha="right", va="bottom", fontsize=7, color="grey")
+                name + " (160k) ", ha="right", va="bottom", fontsize=7, color="grey")
     ax.set_ylim(bottom=0)
     finish(fig, ax, "ns per particle-step (lower is better)",
            "sph-render end to end, default scene, rendering off",
@@ -211,7 +212,7 @@ def main():
       "RSS (getrusage), start-up, libraries and the dumps included.")
     w("")
     if targets:
-        w("## Targets (issue 5)")
+        w("## Targets")
         w("")
         w("| target | goal | measured | met |")
         w("|---|---|---|---|")
@@ -219,7 +220,8 @@ def main():
             w("| %s | %s | %s | %s |" % (name, goal, got, "yes" if ok else "**no**"))
         w("")
         w("The LAMMPS figures (2.7 million particle-steps/s on one core, 5.3 on two, 160,000 "
-          "particles) are the issue's, measured on this kind of machine; LAMMPS is not run here.")
+          "particles) are the ones the targets were set against, measured on this kind of machine; "
+          "LAMMPS is not run here.")
         w("")
     w("## End to end")
     w("")

@@ -109,7 +109,7 @@ def main():
                 body.append([f"PySPH {r['method']}", f(r["ke_ratio_first"], 4), f(r["l1_first"]), "same run"])
         if not any(r.get("status") == "completed" for r in py):
             body.append(["PySPH", "-", "-", (py[0].get("note") or py[0].get("status")) if py else "not run"])
-        w(f"{n0}^2 particles, t = {f(t0)}. Goal (issue 4): KE ratio within 1 % of 1 and L1 < 0.03.\n")
+        w(f"{n0}^2 particles, t = {f(t0)}. Goal: KE ratio within 1 % of 1 and L1 < 0.03.\n")
         w(table(["method", "KE(t)/KE(0)", "L1 speed error", "note"], body))
         ok = [c for c in cands if abs(num(c["ke"]) - 1) <= 0.01 and num(c["l1"]) < 0.03]
         w(("Goal met by: " + "; ".join(c["label"] for c in ok) + ".\n") if ok else
@@ -308,7 +308,7 @@ def main():
             if s:
                 tmax = f(max(num(r["t"]) for r in shf if int(r["n"]) == n1 and r["variant"] == "shifted"))
                 cost = f"{f(s['wall_s'])} s to t = {tmax}" + (f" against {f(p['wall_s'])} s unshifted" if p else "")
-                body.append(["inviscid vortical flow, accuracy first (issue 4's goal)",
+                body.append(["inviscid vortical flow, accuracy first (the goal above)",
                              f"taylor_green_shifted.toml: particle shifting A {s['coefficient']}"
                              f"{', Taylor-corrected' if s['correct_velocity'] == 'True' else ''}, {s['lattice']} h/dx "
                              f"{s['h_over_dx']}, jitter {s['jitter']}",

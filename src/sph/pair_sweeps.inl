@@ -80,7 +80,7 @@ template <class PairLoop>
 // The pair loops run on blocks of four neighbours (std::experimental::simd, libstdc++'s
 // Parallelism TS 2): one AVX2 register of four lanes, or on baseline x86-64 two SSE2
 // registers of two, the low pair's terms computed before the high pair's (a block as one
-// value of two registers each needed twice the registers and ran 25 % slower). Either way
+// value of two registers each needed twice the registers: docs/PERFORMANCE.md). Either way
 // lane k of a particle's sums adds the same terms in the same order, and the lanes are
 // summed as (l0 + l1) + (l2 + l3) at the end: the same bits. The rest of a segment goes one
 // neighbour at a time; one body, written once for T = Vector and T = double.
