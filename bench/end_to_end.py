@@ -22,17 +22,17 @@ Prints one line per case and writes the CSV (default bench/results/end_to_end.cs
 
 import argparse
 import csv
-import json
 import os
-import platform
 import shutil
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from sphpy import (SCENES, cpu_model, read_summary, run_sph_render,  # noqa: E402
+                   sph_render_command, sph_render_path)
 FIELDS = [
     "nominal_particles", "particles", "threads", "steps", "repeats",
     "best_particle_steps_per_second", "median_particle_steps_per_second",
@@ -45,30 +45,17 @@ def parse_list(text):
     return [int(float(v)) for v in text.split(",") if v.strip()]
 
 
-def cpu_model():
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
-
-
 def run_case(render, scene, nominal, threads, steps, work_dir):
     spacing = 1.0 / round(nominal ** 0.5)
     out = os.path.join(work_dir, "run")
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [render, scene, "--no-render", "--no-plot", "--quiet",
-           "--set", "particles.spacing=%.17g" % spacing,
-           "--steps", str(steps), "--threads", str(threads), "--out", out]
-    result = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if result.returncode != 0:
-        sys.exit("end_to_end: %s failed (exit %d):\n%s" %
-                 (" ".join(cmd), result.returncode, result.stderr))
-    with open(os.path.join(out, "run.json")) as f:
-        summary = json.load(f)
+    cmd = sph_render_command(render, scene, out, sets=["particles.spacing=%.17g" % spacing],
+                             steps=steps, threads=threads, force=False)
+    try:
+        run_sph_render(cmd)
+    except RuntimeError as e:
+        sys.exit("end_to_end: %s" % e)
+    summary = read_summary(out)
     if summary.get("status") != "completed" or summary.get("steps") != steps:
         sys.exit("end_to_end: run did not complete %d steps: %s" % (steps, summary.get("status")))
     if summary.get("threads") != threads:
@@ -92,10 +79,10 @@ def main():
     if args.repeat < 1:
         sys.exit("end_to_end: --repeat must be >= 1")
 
-    render = os.path.join(args.build, "src", "app", "sph-render")
+    render = str(sph_render_path(args.build))
     if not os.access(render, os.X_OK):
         sys.exit("end_to_end: no %s; build first (scripts/build.sh)" % render)
-    scene = os.path.join(ROOT, "assets", "scenes", "taylor_green.toml")
+    scene = str(SCENES / "taylor_green.toml")
     counts, thread_counts = parse_list(args.particles), parse_list(args.threads)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
 

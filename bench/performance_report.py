@@ -17,6 +17,7 @@ import os
 import platform
 import shutil
 import subprocess
+import sys
 import time
 
 import matplotlib
@@ -25,21 +26,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from sphpy import read_csv  # noqa: E402
 
 # The performance targets, and the peer figures (LAMMPS SPH on this kind of machine) they
 # are set against.
 TARGET_2T, TARGET_1T = 10e6, 5e6
 LAMMPS_1T, LAMMPS_2T = 2.7e6, 5.3e6
 RATIO_LIMIT, BYTES_LIMIT, SCALING_TARGET = 1.3, 200.0, 1.8
-
-
-def read_csv(path):
-    """Rows of a CSV, skipping leading '#' comment lines; the comments are returned too."""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    comments = [ln[1:].strip() for ln in lines if ln.startswith("#")]
-    body = "\n".join(ln for ln in lines if not ln.startswith("#"))
-    return list(csv.DictReader(io.StringIO(body))), comments
 
 
 def read_parts(path):
@@ -100,7 +94,7 @@ def main():
     ap.add_argument("--command", default="bench/performance.sh")
     args = ap.parse_args()
 
-    rows, comments = read_csv(args.end_to_end)
+    rows, comments = read_csv(args.end_to_end, with_comments=True)
     for r in rows:
         for k in ("nominal_particles", "particles", "threads", "steps", "repeats",
                   "peak_resident_bytes"):

@@ -20,11 +20,11 @@ import argparse
 import csv
 import math
 import os
-import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from sphpy import (ROOT, SCENES, read_csv, read_summary, run_sph_render, sph_render_command,
+                   sph_render_path)
 
 
 def import_plotting():
@@ -54,8 +54,7 @@ def fail(message):
 
 def read_experiment(path):
     """(T, Z) lists from the transcribed table; '#' lines are its citation."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    rows = read_csv(path)
     return [float(r["T"]) for r in rows], [float(r["Z"]) for r in rows]
 
 
@@ -69,7 +68,7 @@ def interpolate(xs, ys, x):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--sph-render", default=str(ROOT / "build" / "src" / "app" / "sph-render"))
+    ap.add_argument("--sph-render", default=str(sph_render_path(ROOT / "build")))
     ap.add_argument("--run", default=str(ROOT / "build" / "dam-break-run"))
     ap.add_argument("--reuse", action="store_true", help="read the run in --run, do not rerun")
     ap.add_argument("--out", default=str(ROOT / "docs" / "validation"))
@@ -81,21 +80,20 @@ def main():
     import tomllib  # Python 3.11 (Debian 12's python3)
 
     run = Path(args.run)
-    scene = ROOT / "assets" / "scenes" / "dam_break.toml"
+    scene = SCENES / "dam_break.toml"
     if not args.reuse:
-        command = [args.sph_render, str(scene), "--out", str(run), "--force", "--no-render",
-                   "--no-plot", "--quiet", "--dump-every", str(args.dump_every),
-                   "--set", "output.csv_every=1"]
-        if args.threads > 0:
-            command += ["--threads", str(args.threads)]
-        for s in args.set:
-            command += ["--set", s]
+        command = sph_render_command(args.sph_render, scene, run,
+                                     sets=["output.csv_every=1"] + args.set,
+                                     dump_every=args.dump_every,
+                                     threads=args.threads if args.threads > 0 else None)
         print("dam-break-front: " + " ".join(command), flush=True)
-        if subprocess.run(command).returncode != 0:
+        try:
+            run_sph_render(command, capture=False)
+        except RuntimeError:
             fail("sph-render failed")
 
     try:
-        summary = __import__("json").loads((run / "run.json").read_text())
+        summary = read_summary(run)
     except (OSError, ValueError) as e:
         fail(f"cannot read {run / 'run.json'}: {e}")
     resolved = tomllib.loads(summary["scene_toml"])
@@ -103,10 +101,7 @@ def main():
     width = resolved["domain"]["size"][0]
     # The fitted spacing: columns = round(width / spacing) (docs/SCENES.md "Lattice fitting").
     dx = width / round(width / resolved["particles"]["spacing"])
-    times = {}
-    with open(run / "diagnostics.csv", newline="") as f:
-        for row in csv.DictReader(f):
-            times[int(row["step"])] = float(row["time"])
+    times = {int(row["step"]): float(row["time"]) for row in read_csv(run / "diagnostics.csv")}
     dumps = sorted((run / "particles").glob("particles_*.csv"))
     steps, t, front = [], [], []
     for dump in dumps:

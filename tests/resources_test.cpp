@@ -1,7 +1,8 @@
 // Hostile resources: an output folder that cannot be created, a disk that fills (imitated
 // with a file-size limit, RLIMIT_FSIZE, under which write() fails with EFBIG), and a scene
-// asking for more particles than the memory holds. Each ends with a clear message and its
-// exit code (4 for output, 2 for the scene), and what was written before stays whole.
+// asking for more memory than the machine holds. Each ends with a clear message and its
+// exit code (4 for output, 2 for the scene), and what was written before stays whole. And
+// the memory estimate those refusals rest on (app/resources.hpp), part by part.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/resources.hpp"
 #include "cli_helpers.hpp"
 
 namespace {
@@ -137,6 +139,193 @@ TEST(Resources, SceneLargerThanTheMemoryIsRefusedWithTheEstimate) {
   EXPECT_NE(huge.output.find("particles.spacing"), std::string::npos) << huge.output;
   EXPECT_NE(huge.output.find("4294967294"), std::string::npos) << huge.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// The memory check's two stages: laying 2 M particles fits under a 950 MB address-space
+// limit, their run with a VTK file (about 1 GB) does not: refused once they are laid,
+// with the estimate's parts, exit 2, and nothing written. (ASan's shadow memory cannot
+// live under such a limit.)
+TEST(Resources, RunLargerThanTheMemoryIsRefusedOnceItsParticlesAreLaid) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "an address-space limit and AddressSanitizer do not mix";
+#endif
+  const fs::path out = sph::testing::fresh_dir("resources", "run_too_large");
+  const auto r = sph::testing::run_shell(
+      "ulimit -v 950000 && " + std::string(SPH_RENDER_EXE) + " " +
+      sph::testing::scene_path("taylor_green") + " --out " + out.string() +
+      " --set particles.spacing=0.00076 --no-render --vtk-every 1 --steps 1 --no-plot --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("particles (and 0 wall particles) need about"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("VTK or checkpoint encoding"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" available ("), std::string::npos) << r.output;
+  EXPECT_EQ(count_lines(r.output), 1) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// ---------------------------------------------------------------------------------------
+// The estimate's parts, each counted in resources.cpp from the arrays the code allocates.
+
+using sph::app::estimate_memory;
+using sph::app::MemoryEstimate;
+using sph::app::MemoryInputs;
+
+MemoryInputs fluid_only(std::int64_t particles, std::int64_t cells) {
+  MemoryInputs in;
+  in.fluid_particles = particles;
+  in.grid_cells = cells;
+  return in;  // leapfrog, summation density, inviscid: 2 values kept of a step's start
+}
+
+// A leapfrog fluid particle: sph::Particles 85, the sort's scratch 13, the grid's index and
+// cell 8, p / rho^2 8, v(n+1/2) 16 = 130 bytes; a cell 8; laying the lattice 125 a site.
+TEST(MemoryEstimate, CountsEachFluidParticleAndCell) {
+  const MemoryEstimate a = estimate_memory(fluid_only(1000, 300));
+  const MemoryEstimate b = estimate_memory(fluid_only(3000, 700));
+  EXPECT_EQ(b.particles - a.particles, 2000 * 130);
+  EXPECT_EQ(b.grid - a.grid, 400 * 8);
+  EXPECT_EQ(b.setup - a.setup, 2000 * 125);
+  EXPECT_EQ(a.frames, 0);
+  EXPECT_EQ(a.output, 0);
+  EXPECT_EQ(a.base, b.base);
+  EXPECT_GT(a.base, std::int64_t{40} << 20);  // the libraries: tens of MB before any particle
+  EXPECT_EQ(a.peak(), a.base + std::max(a.setup, a.particles + a.grid));
+  EXPECT_EQ(sph::app::estimate_peak_bytes(fluid_only(1000, 300)), a.peak());
+}
+
+// What the physics adds per particle: 8 for each value kept of a step's start, 8 for the
+// viscous heating, 32 for particle shifting.
+TEST(MemoryEstimate, PhysicsThatKeepsMoreArraysCostsMore) {
+  MemoryInputs in = fluid_only(1000, 0);
+  const std::int64_t leapfrog = estimate_memory(in).particles;
+  in.step_copies = 8;  // predictor-corrector with continuity density
+  EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * 6 * 8);
+  in.step_copies = 2;
+  in.viscosity = true;
+  EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * 8);
+  in.viscosity = false;
+  in.shifting = true;
+  EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * 32);
+}
+
+// A wall particle: sph::Particles 85 and the force evaluator's sorted copy and grid 32; with
+// walls the evaluator's wall grid doubles the cells' cost, and laying them costs a
+// clearance grid of 8 bytes a cell.
+TEST(MemoryEstimate, CountsWallParticlesTheirGridAndTheirClearanceGrid) {
+  MemoryInputs in = fluid_only(1000, 300);
+  const MemoryEstimate dry = estimate_memory(in);
+  in.wall_particles = 500;
+  in.clearance_cells = 4000;
+  const MemoryEstimate walled = estimate_memory(in);
+  EXPECT_EQ(walled.particles - dry.particles, 500 * 117);
+  EXPECT_EQ(walled.grid, 2 * dry.grid);
+  EXPECT_EQ(walled.setup - dry.setup, 500 * 120 + 4000 * 8);
+  // A clearance grid far finer than the fluid's (a tiny walls.cutoff) makes laying the peak.
+  in.clearance_cells = std::int64_t{1} << 30;
+  const MemoryEstimate fine = estimate_memory(in);
+  EXPECT_EQ(fine.peak(), fine.base + fine.setup);
+}
+
+// Frames: a fixed part, 34 bytes a pixel (render targets 12, read-back 4, six RGB frames in
+// flight 18) and the particles' GL data: for the field 80 a particle plus llvmpipe's
+// binned triangles (240 a particle, at most 128 MiB), for the particles 240 a particle.
+TEST(MemoryEstimate, CountsFramesByPixelAndByParticle) {
+  MemoryInputs in = fluid_only(10000, 0);
+  in.frame_width = 800;
+  in.frame_height = 600;
+  EXPECT_EQ(estimate_memory(in).frames, 0);  // no frames asked for
+  in.render = true;
+  const std::int64_t field = estimate_memory(in).frames;
+  in.frame_width = 1600;
+  EXPECT_EQ(estimate_memory(in).frames - field, 800 * 600 * 34);
+  in.frame_width = 800;
+  in.fluid_particles = 20000;
+  EXPECT_EQ(estimate_memory(in).frames - field, 10000 * (80 + 240));
+  in.fluid_particles = 10000000;
+  const std::int64_t many = estimate_memory(in).frames;
+  in.fluid_particles = 11000000;
+  EXPECT_EQ(estimate_memory(in).frames - many, 1000000 * 80);  // binned triangles at their cap
+  in.particle_frames = true;
+  const std::int64_t discs = estimate_memory(in).frames;
+  in.fluid_particles = 10000000;
+  EXPECT_EQ(discs - estimate_memory(in).frames, 1000000 * 240);
+}
+
+// Files encoded whole: a VTK file 348 bytes a particle (fluid and walls), a checkpoint 255;
+// they are written one at a time, so the larger counts.
+TEST(MemoryEstimate, CountsTheLargerOfTheVtkAndCheckpointEncodings) {
+  MemoryInputs in = fluid_only(1000, 0);
+  in.wall_particles = 200;
+  in.vtk = true;
+  EXPECT_EQ(estimate_memory(in).output, 1200 * 348);
+  in.checkpoint = true;
+  EXPECT_EQ(estimate_memory(in).output, 1200 * 348);
+  in.vtk = false;
+  EXPECT_EQ(estimate_memory(in).output, 1200 * 255);
+}
+
+/// The inputs the layout check of load_scene sees for a shipped scene with overrides.
+MemoryInputs inputs_of(const std::string& name, const std::vector<std::string>& overrides) {
+  MemoryInputs in;
+  sph::scene::load_scene(sph::testing::scene_path(name), overrides,
+                         [&](const sph::scene::Scene& scene, const sph::LatticeLayout& layout) {
+                           in = sph::app::memory_inputs(scene, layout);
+                         });
+  return in;
+}
+
+// From the scene: the lattice's sites, the grid's cells of width h, the frame, the walls
+// laid along the sides (round(L / spacing) each) and the clearance grid (cells of width r0).
+TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
+  // taylor_green at dx = 0.01: 100 x 116 hex sites, h = 0.015, 66 x 66 cells, 512 x 512.
+  const MemoryInputs tg = inputs_of("taylor_green", {"particles.spacing=0.01"});
+  EXPECT_EQ(tg.fluid_particles, 100 * 116);
+  EXPECT_EQ(tg.grid_cells, 66 * 66);
+  EXPECT_EQ(tg.wall_particles, 0);
+  EXPECT_EQ(tg.clearance_cells, 0);
+  EXPECT_EQ(tg.frame_width, 512);
+  EXPECT_EQ(tg.frame_height, 512);
+  EXPECT_EQ(tg.step_copies, 2);
+  EXPECT_FALSE(tg.viscosity);
+  EXPECT_FALSE(tg.particle_frames);
+  EXPECT_FALSE(tg.render || tg.vtk || tg.checkpoint);  // the command line's
+
+  // dam_break: a 0.5 x 0.25 tank at dx = 0.002 (250 x 125 sites, h = 0.0026: 192 x 96
+  // cells), walls every 0.001 on four sides (2 x 500 + 2 x 250), r0 = 0.002 (250 x 125);
+  // leapfrog with continuity density keeps 3 values, and viscosity is on.
+  MemoryInputs dam = inputs_of("dam_break", {});
+  EXPECT_EQ(dam.fluid_particles, 250 * 125);
+  EXPECT_EQ(dam.grid_cells, 192 * 96);
+  EXPECT_EQ(dam.wall_particles, 1500);
+  EXPECT_EQ(dam.clearance_cells, 250 * 125);
+  EXPECT_EQ(dam.step_copies, 3);
+  EXPECT_TRUE(dam.viscosity);
+  EXPECT_TRUE(dam.particle_frames);
+  // Once laid: the column's 50 x 100 fluid particles, and the walls as counted.
+  sph::scene::Scene scene = sph::scene::load_scene(sph::testing::scene_path("dam_break"));
+  sph::app::count_particles(dam, sph::scene::make_particles(scene));
+  EXPECT_EQ(dam.fluid_particles, 50 * 100);
+  EXPECT_EQ(dam.wall_particles, 1500);
+}
+
+// A hostile spacing gives a huge estimate, not an overflow: refused at both stages.
+TEST(MemoryEstimate, HostileSizesGiveAHugeEstimateNotAnOverflow) {
+  MemoryInputs in = inputs_of("dam_break", {});
+  in.wall_particles = 1000000000000000;  // as walls.spacing = 1e-300 gives (the cap, 1e15)
+  in.clearance_cells = std::int64_t{1} << 50;
+  in.fluid_particles = std::int64_t{1} << 40;
+  in.render = in.vtk = true;
+  const MemoryEstimate e = estimate_memory(in);
+  EXPECT_GT(e.peak(), std::int64_t{1} << 55);
+  const sph::app::AvailableMemory machine{std::int64_t{16} << 30, "MemAvailable"};
+  EXPECT_NE(sph::app::setup_memory_refusal(in, machine).find("to lay"), std::string::npos);
+  const std::string refusal = sph::app::memory_refusal(in, machine);
+  EXPECT_NE(refusal.find("16.0 GiB available (MemAvailable)"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find("frames"), std::string::npos) << refusal;
+  // Where the machine's memory is unknown, nothing is refused; a small run fits.
+  EXPECT_EQ(sph::app::memory_refusal(in, std::nullopt), "");
+  EXPECT_EQ(sph::app::memory_refusal(fluid_only(1000, 10), machine), "");
+  EXPECT_EQ(sph::app::setup_memory_refusal(fluid_only(1000, 10), machine), "");
 }
 
 }  // namespace

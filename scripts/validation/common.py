@@ -4,19 +4,17 @@ Every experiment drives the real `sph-render` binary with --set overrides and --
 and reads diagnostics.csv, run.json and the particle dumps it writes.
 """
 import csv
-import json
 import math
-import os
 import shlex
-import subprocess
+import sys
 import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
-SCENES = ROOT / "assets" / "scenes"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from sphpy import ROOT, SCENES, read_csv, read_summary, run_sph_render, sph_render_command  # noqa: E402,F401
 
 EXIT_NAMES = {0: "completed", 2: "bad_input", 3: "diverged", 4: "output_error"}
 INTEGRATORS = ["euler", "modified_euler", "predictor_corrector", "leapfrog"]
@@ -37,27 +35,15 @@ class Runner:
         self.commands = []  # (experiment, command line) of every run, for the report
 
     def command(self, scene, out, sets=(), t_end=None, dump_every=None, steps=None):
-        cmd = [str(self.binary), str(scene), "--out", str(out), "--force", "--no-render",
-               "--no-plot", "--quiet", "--threads", str(self.threads)]
-        for s in sets:
-            cmd += ["--set", s]
-        if t_end is not None:
-            cmd += ["--t-end", repr(float(t_end))]
-        if dump_every is not None:
-            cmd += ["--dump-every", str(int(dump_every))]
-        if steps is not None:
-            cmd += ["--steps", str(int(steps))]
-        return cmd
+        return sph_render_command(self.binary, scene, out, sets=sets, steps=steps, t_end=t_end,
+                                  dump_every=dump_every, threads=self.threads)
 
     def run(self, experiment, name, scene, **kw):
         out = self.workdir / experiment / name
         out.parent.mkdir(parents=True, exist_ok=True)
         cmd = self.command(scene, out, **kw)
         self.commands.append((experiment, display_command(cmd)))
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode not in (0, 3):
-            raise RuntimeError(f"{display_command(cmd)}: exit {proc.returncode}\n{proc.stderr}")
-        return Run(out, proc.returncode)
+        return Run(out, run_sph_render(cmd, accept=(0, 3)).returncode)
 
     def run_many(self, experiment, specs):
         """specs: list of (name, scene, kwargs). Returns {name: Run}."""
@@ -95,7 +81,7 @@ class Run:
         self.out = Path(out)
         self.returncode = returncode
         self.status = EXIT_NAMES.get(returncode, str(returncode))
-        self.summary = json.loads((self.out / "run.json").read_text())
+        self.summary = read_summary(self.out)
         self.scene = tomllib.loads(self.summary["scene_toml"])
         self._diag = None
 
@@ -215,11 +201,6 @@ def fmt(v):
     if isinstance(v, float):
         return "nan" if math.isnan(v) else f"{v:.6g}"
     return v
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
 
 
 def num(v):

@@ -412,11 +412,26 @@ class FrameOutput {
 };
 #endif
 
-/// Refuses, before anything is allocated, a scene whose lattice needs more memory than the
-/// machine has (the count is the lattice's sites, an upper bound on the fill's particles).
-void check_memory(const sph::scene::Scene& scene, const sph::LatticeLayout& layout) {
-  const std::int64_t sites = std::int64_t{layout.columns} * layout.rows;
-  const std::string refusal = sph::app::memory_refusal(sites, sph::app::available_memory());
+/// Refuses, before anything is allocated, a scene whose lattice needs more memory to lay
+/// than the machine has (the count is the lattice's sites, an upper bound on the fill's
+/// particles); returns the inputs for the check of the whole run, once they are laid.
+sph::app::MemoryInputs check_memory(const sph::scene::Scene& scene,
+                                    const sph::LatticeLayout& layout, const Options& options) {
+  sph::app::MemoryInputs inputs = sph::app::memory_inputs(scene, layout);
+  inputs.render = options.render;
+  inputs.vtk = options.vtk_every.has_value();
+  inputs.checkpoint = options.checkpoint_every.has_value();
+  const std::string refusal = sph::app::setup_memory_refusal(inputs, sph::app::available_memory());
+  if (!refusal.empty()) throw UsageError(scene.source.string() + ": " + refusal);
+  return inputs;
+}
+
+/// Refuses, before the run allocates its arrays, frames and files, a run whose laid
+/// particles need more memory than the machine has.
+void check_memory(const sph::scene::Scene& scene, sph::app::MemoryInputs inputs,
+                  const sph::Particles& particles) {
+  sph::app::count_particles(inputs, particles);
+  const std::string refusal = sph::app::memory_refusal(inputs, sph::app::available_memory());
   if (!refusal.empty()) throw UsageError(scene.source.string() + ": " + refusal);
 }
 
@@ -438,16 +453,22 @@ int run(const Options& options) {
   if (options.resume) checkpoint = sph::io::read_checkpoint(options.out / "checkpoint.bin");
 
   // 1. The scene: every input error is reported before anything is written.
+  sph::app::MemoryInputs memory;
+  const auto memory_check = [&](const auto& s, const auto& layout) {
+    memory = check_memory(s, layout, options);
+  };
   sph::scene::Scene scene =
       checkpoint ? resumed_scene(*checkpoint, options)
-                 : sph::scene::load_scene(options.scene_file, options.overrides, check_memory);
+                 : sph::scene::load_scene(options.scene_file, options.overrides, memory_check);
   if (options.threads) scene.sim.threads = *options.threads;
   std::unique_ptr<sph::Simulation> simulation;
   try {
     if (checkpoint) {
       simulation = std::make_unique<sph::Simulation>(scene.sim, std::move(checkpoint->state));
     } else {
-      simulation = std::make_unique<sph::Simulation>(scene.sim, sph::scene::make_particles(scene));
+      sph::Particles particles = sph::scene::make_particles(scene);
+      check_memory(scene, memory, particles);
+      simulation = std::make_unique<sph::Simulation>(scene.sim, std::move(particles));
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError((checkpoint ? options.out / "checkpoint.bin" : options.scene_file).string() +
