@@ -27,6 +27,8 @@ include(resilience.cmake)
 # resources_test also checks sph-render's memory estimate (src/app/resources.cpp).
 target_sources(resources_test PRIVATE ${PROJECT_SOURCE_DIR}/src/app/resources.cpp)
 target_link_libraries(resources_test PRIVATE sph_scene)
+# The Python module the validation and benchmark scripts share (scripts/sphpy.py).
+add_test(NAME sphpy_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sphpy_test.py)
 include(validation.cmake)
 if(SPH_BUILD_RENDER)
   include(render.cmake)
