@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -317,6 +318,11 @@ TEST(MemoryEstimate, HostileSizesGiveAHugeEstimateNotAnOverflow) {
   in.render = in.vtk = true;
   const MemoryEstimate e = estimate_memory(in);
   EXPECT_GT(e.peak(), std::int64_t{1} << 55);
+  MemoryInputs extreme = in;  // counts beyond any scene's are taken at the cap, 1e15
+  extreme.fluid_particles = extreme.wall_particles = extreme.grid_cells =
+      std::numeric_limits<std::int64_t>::max();
+  extreme.step_copies = std::numeric_limits<int>::max();
+  EXPECT_GT(estimate_memory(extreme).peak(), e.peak());
   const sph::app::AvailableMemory machine{std::int64_t{16} << 30, "MemAvailable"};
   EXPECT_NE(sph::app::setup_memory_refusal(in, machine).find("to lay"), std::string::npos);
   const std::string refusal = sph::app::memory_refusal(in, machine);

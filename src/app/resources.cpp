@@ -69,12 +69,14 @@ constexpr std::int64_t kDiscParticleBytes = 240;
 constexpr std::int64_t kVtkBytes = 348;
 constexpr std::int64_t kCheckpointBytes = 255;
 
-/// A count from floating point, capped so that sums and products of a few of them stay in
-/// range: a hostile scene gives a huge estimate, never an overflow.
+/// The largest count the estimate takes (particles, cells): a hostile scene gives a huge
+/// estimate, never an overflow (1e15 x a few kB, summed a few times, stays below 2^63).
+constexpr std::int64_t kMaxCount = 1'000'000'000'000'000;
+
+/// A count from floating point, capped at kMaxCount.
 std::int64_t capped_count(double value) {
-  constexpr double kMax = 1e15;
   if (!(value > 0.0)) return 0;
-  return static_cast<std::int64_t>(std::min(value, kMax));
+  return static_cast<std::int64_t>(std::min(value, static_cast<double>(kMaxCount)));
 }
 
 /// Cells of a grid of cells at least `cell` wide over the box (as NeighborGrid lays them).
@@ -105,8 +107,9 @@ std::int64_t wall_count(const sph::scene::Scene& scene) {
   return capped_count(count);
 }
 
+/// `count` things of `bytes` each, the count taken in [0, kMaxCount].
 std::int64_t times(std::int64_t count, std::int64_t bytes) {
-  return count * bytes;  // count <= 1e15 and bytes < 4096: no overflow
+  return std::clamp<std::int64_t>(count, 0, kMaxCount) * bytes;
 }
 
 std::optional<std::int64_t> meminfo_available() {
@@ -211,18 +214,18 @@ MemoryInputs memory_inputs(const scene::Scene& scene, const LatticeLayout& layou
 }
 
 MemoryEstimate estimate_memory(const MemoryInputs& in) {
-  const std::int64_t fluid = std::max<std::int64_t>(in.fluid_particles, 0);
-  const std::int64_t walls = std::max<std::int64_t>(in.wall_particles, 0);
+  const std::int64_t fluid = std::clamp<std::int64_t>(in.fluid_particles, 0, kMaxCount);
+  const std::int64_t walls = std::clamp<std::int64_t>(in.wall_particles, 0, kMaxCount);
   const std::int64_t all = fluid + walls;
   MemoryEstimate e;
   e.base = kBaseBytes;
   e.setup = times(fluid, kSetupSiteBytes) + times(walls, kSetupWallBytes) +
-            times(std::max<std::int64_t>(in.clearance_cells, 0), kCellBytes);
-  const std::int64_t per_fluid = kFluidBytes + kStepCopyBytes * std::max(in.step_copies, 0) +
+            times(in.clearance_cells, kCellBytes);
+  const std::int64_t per_fluid = kFluidBytes + kStepCopyBytes * std::clamp(in.step_copies, 0, 8) +
                                  (in.viscosity ? kViscosityBytes : 0) +
                                  (in.shifting ? kShiftingBytes : 0);
   e.particles = times(fluid, per_fluid) + times(walls, kWallBytes);
-  e.grid = times(std::max<std::int64_t>(in.grid_cells, 0), walls > 0 ? 2 * kCellBytes : kCellBytes);
+  e.grid = times(in.grid_cells, walls > 0 ? 2 * kCellBytes : kCellBytes);
   if (in.render) {
     const std::int64_t pixels =
         std::int64_t{std::max(in.frame_width, 0)} * std::max(in.frame_height, 0);
