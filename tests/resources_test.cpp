@@ -324,7 +324,11 @@ TEST(MemoryEstimate, HostileSizesGiveAHugeEstimateNotAnOverflow) {
   extreme.step_copies = std::numeric_limits<int>::max();
   EXPECT_GT(estimate_memory(extreme).peak(), e.peak());
   const sph::app::AvailableMemory machine{std::int64_t{16} << 30, "MemAvailable"};
-  EXPECT_NE(sph::app::setup_memory_refusal(in, machine).find("to lay"), std::string::npos);
+  const std::string laying = sph::app::setup_memory_refusal(in, machine);
+  EXPECT_NE(laying.find("1000000000000000 wall particles, which need about"), std::string::npos)
+      << laying;
+  EXPECT_NE(laying.find("to lay (with a grid of 1125899906842624 cells"), std::string::npos)
+      << laying;
   const std::string refusal = sph::app::memory_refusal(in, machine);
   EXPECT_NE(refusal.find("16.0 GiB available (MemAvailable)"), std::string::npos) << refusal;
   EXPECT_NE(refusal.find("frames"), std::string::npos) << refusal;

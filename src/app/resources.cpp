@@ -255,9 +255,14 @@ std::string setup_memory_refusal(const MemoryInputs& inputs,
   const MemoryEstimate e = estimate_memory(inputs);
   const std::int64_t need = e.base + e.setup;
   if (!available || need <= available->bytes) return "";
-  return "the scene lays up to " + std::to_string(inputs.fluid_particles) +
-         " particles, which need about " + gib(need) + " to lay; this machine has " +
-         gib(available->bytes) + " available (" + available->source + ")" + kRemedy;
+  const std::string clearance =
+      inputs.clearance_cells > 0
+          ? " (with a grid of " + std::to_string(inputs.clearance_cells) + " cells of walls.cutoff)"
+          : "";
+  return "the scene lays up to " + std::to_string(inputs.fluid_particles) + " particles and " +
+         std::to_string(inputs.wall_particles) + " wall particles, which need about " + gib(need) +
+         " to lay" + clearance + "; this machine has " + gib(available->bytes) + " available (" +
+         available->source + ")" + kRemedy;
 }
 
 std::string memory_refusal(const MemoryInputs& inputs,
