@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Every test runs on one OpenMP thread unless it asks for more (the determinism tests do):
 # ctest runs tests side by side on all the cores, and OpenMP threads that spin at their
-# barriers while another test holds the cores made small runs 50x slower (a CI run timed out).
+# barriers while another test holds the cores make small runs many times slower
+# (docs/PERFORMANCE.md, "Limits and what was left alone").
 set(SPH_TEST_ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # sph_add_test(NAME SOURCES... LIBS ...): one GoogleTest binary registered with CTest.
@@ -19,12 +20,17 @@ endfunction()
 
 # One file per area, so each area's tests are listed in one place.
 include(core.cmake)
-include(scene.cmake OPTIONAL)
-include(cli.cmake OPTIONAL)
+include(scene.cmake)
+include(cli.cmake)
 include(walls.cmake)
 include(resilience.cmake)
+# resources_test also checks sph-render's memory estimate (src/app/resources.cpp).
+target_sources(resources_test PRIVATE ${PROJECT_SOURCE_DIR}/src/app/resources.cpp)
+target_link_libraries(resources_test PRIVATE sph_scene)
+# The Python module the validation and benchmark scripts share (scripts/sphpy.py).
+add_test(NAME sphpy_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sphpy_test.py)
 include(validation.cmake)
 if(SPH_BUILD_RENDER)
-  include(render.cmake OPTIONAL)
+  include(render.cmake)
   include(reference.cmake)
 endif()

@@ -50,11 +50,26 @@ double fluid_mass(const sph::Particles& p) {
   return m;
 }
 
-/// Refuses, before anything is allocated, a scene whose lattice needs more memory than the
-/// machine has (the count is the lattice's sites, an upper bound on the fill's particles).
-void check_memory(const sph::scene::Scene& scene, const sph::LatticeLayout& layout) {
-  const std::int64_t sites = std::int64_t{layout.columns} * layout.rows;
-  const std::string refusal = sph::app::memory_refusal(sites, sph::app::available_memory());
+/// Refuses, before anything is allocated, a scene whose lattice needs more memory to lay
+/// than the machine has (the count is the lattice's sites, an upper bound on the fill's
+/// particles); returns the inputs for the check of the whole run, once they are laid.
+sph::app::MemoryInputs check_memory(const sph::scene::Scene& scene,
+                                    const sph::LatticeLayout& layout, const Options& options) {
+  sph::app::MemoryInputs inputs = sph::app::memory_inputs(scene, layout);
+  inputs.render = options.render;
+  inputs.vtk = options.vtk_every.has_value();
+  inputs.checkpoint = options.checkpoint_every.has_value();
+  const std::string refusal = sph::app::setup_memory_refusal(inputs, sph::app::available_memory());
+  if (!refusal.empty()) throw UsageError(scene.source.string() + ": " + refusal);
+  return inputs;
+}
+
+/// Refuses, before the run allocates its arrays, frames and files, a run whose laid
+/// particles need more memory than the machine has.
+void check_memory(const sph::scene::Scene& scene, sph::app::MemoryInputs inputs,
+                  const sph::Particles& particles) {
+  sph::app::count_particles(inputs, particles);
+  const std::string refusal = sph::app::memory_refusal(inputs, sph::app::available_memory());
   if (!refusal.empty()) throw UsageError(scene.source.string() + ": " + refusal);
 }
 
@@ -94,15 +109,21 @@ Run::~Run() = default;
 
 /// The scene and the simulation: every input error is reported before anything is written.
 void Run::load_scene() {
+  sph::app::MemoryInputs memory;
+  const auto memory_check = [&](const sph::scene::Scene& s, const sph::LatticeLayout& layout) {
+    memory = check_memory(s, layout, options_);
+  };
   scene_ = checkpoint_
                ? resumed_scene(*checkpoint_, options_)
-               : sph::scene::load_scene(options_.scene_file, options_.overrides, check_memory);
+               : sph::scene::load_scene(options_.scene_file, options_.overrides, memory_check);
   if (options_.threads) scene_.sim.threads = capped_threads(*options_.threads);
   try {
     if (checkpoint_) {
       sim_ = std::make_unique<sph::Simulation>(scene_.sim, std::move(checkpoint_->state));
     } else {
-      sim_ = std::make_unique<sph::Simulation>(scene_.sim, sph::scene::make_particles(scene_));
+      sph::Particles particles = sph::scene::make_particles(scene_);
+      check_memory(scene_, memory, particles);
+      sim_ = std::make_unique<sph::Simulation>(scene_.sim, std::move(particles));
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError(
