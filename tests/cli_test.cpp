@@ -103,8 +103,9 @@ double json_number(const std::string& summary, const std::string& key) {
 
 // run.json reports the speed and the memory of the run: ns per particle-step is the inverse
 // of particle-steps per second (to 1e-9), and the peak resident memory holds at least the
-// particles' own arrays (10 doubles, an id and a kind: 85 bytes each) and at most the
-// estimate the memory check refuses scenes by (app/resources.hpp: 256 MiB + 384 B each).
+// particles' own arrays (10 doubles, an id and a kind: 85 bytes each) and at most a loose
+// bound of 256 MiB + 384 B each (the memory estimate itself: resources_test and
+// bench/memory-estimate.py).
 TEST(Cli, RunSummaryReportsSpeedAndPeakMemory) {
   const fs::path out = fresh_dir("speed_memory");
   const Result r = run(scene("taylor_green") + " --out " + out.string() +

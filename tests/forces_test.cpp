@@ -168,7 +168,7 @@ TEST(Forces, SweepsEqualADirectSumWithEqualAndUnequalMasses) {
 // velocities stay at round-off level (< 1e-12 with c = 10) and density stays rho0 (1e-12
 // relative), for both density methods. Leapfrog and predictor-corrector are stable for
 // the lattice's sound modes at cfl 0.25 and hold this over 400 steps; the two Euler
-// schemes amplify every oscillation by a factor > 1 per step (issue 4 charts it), so
+// schemes amplify every oscillation by a factor > 1 per step (docs/VALIDATION.md charts it), so
 // round-off grows and they are held to it over 20 steps only. h/dx = 1.2: at h/dx = 1.3 the
 // square lattice is itself unstable under the isothermal background pressure.
 TEST(Forces, LatticeAtRestStaysAtRest) {

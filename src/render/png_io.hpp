@@ -10,8 +10,8 @@ namespace sph::render {
 
 /// zlib level of write_png: 1 = fastest .. 9 = smallest. Frames are written unfiltered
 /// (PNG filter "none"): 8-bit colour-mapped fields repeat byte patterns that deflate finds
-/// directly, and on 1024^2 frames "none" at level 6 was both the smallest (~250-280 kB) and
-/// among the fastest (~30-50 ms) of the filter/level pairs tried (see bench/render_bench).
+/// directly, and on 1024^2 frames "none" at level 6 was both the smallest and among the
+/// fastest of the filter/level pairs tried (bench/render_bench measures them).
 inline constexpr int default_png_compression = 6;
 
 /// Writes `image` as an 8-bit RGB PNG. The bytes go to a temporary file in the same folder
