@@ -19,11 +19,13 @@ struct State {
   Particles particles;
 };
 
-/// A periodic box filled with a lattice, velocity from `velocity`.
+/// A periodic box filled with a lattice, velocity from `velocity`, masses for `kernel`.
 inline State lattice_state(double width, double height, double spacing,
                            const VelocityFunction& velocity, double jitter = 0.0,
-                           Lattice lattice = Lattice::square, double h_over_dx = 1.2) {
+                           Lattice lattice = Lattice::square, double h_over_dx = 1.2,
+                           KernelKind kernel = KernelKind::cubic_spline) {
   State s;
+  s.params.kernel = kernel;
   s.params.domain.width = width;
   s.params.domain.height = height;
   LatticeParams lp;

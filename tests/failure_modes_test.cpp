@@ -134,6 +134,30 @@ TEST(FailureModes, LargeSmoothingLengthPairsParticles) {
   }
 }
 
+// The cure of 3: a Wendland kernel (Wendland 1995) has a non-negative Fourier transform, so
+// it has no pairing instability (Dehnen & Aly 2012). The same case at h/dx = 2.5: the spline
+// pairs more than 20%, C2 and C4 fewer than a quarter of the spline's share and under 5%
+// (measured 2.4% and 4.4%: particles the stagnation points press together, not pairs).
+TEST(FailureModes, WendlandKernelsDoNotPairAtLargeSmoothingLength) {
+  double share[3] = {0.0, 0.0, 0.0};
+  int k = 0;
+  for (const KernelKind kernel :
+       {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
+    testing::State s = testing::lattice_state(1.0, 1.0, 1.0 / 30, testing::taylor_green, 0.05,
+                                              Lattice::square, 2.5, kernel);
+    s.params.threads = 1;
+    s.params.time.t_end = 0.3;
+    Simulation sim(s.params, s.particles);
+    ASSERT_TRUE(testing::run_to_end(sim)) << sim.divergence_reason();
+    share[k++] = paired_fraction(sim.particles(), 1.0 / 30);
+  }
+  EXPECT_GT(share[0], 0.20);
+  for (const double wendland : {share[1], share[2]}) {
+    EXPECT_LT(wendland, 0.05);
+    EXPECT_LT(wendland, 0.25 * share[0]);
+  }
+}
+
 // 4. Found here: the square lattice at rest under (S-15)'s background pressure c^2 rho0 is
 // unstable at h/dx = 1.3 and stable at 1.2. Criterion: 20 x 20 at rest, jitter 0.1% of dx,
 // c = 10, t = 1: the largest speed grows past 10 times that of the same run at h/dx = 1.2.

@@ -38,11 +38,12 @@ struct Inputs {
   }
 };
 
-std::vector<double> density_sums(const Inputs& in, bool uniform, int threads, sweeps::Isa isa) {
+std::vector<double> density_sums(const Inputs& in, bool uniform, int threads, sweeps::Isa isa,
+                                 KernelKind kernel = KernelKind::cubic_spline) {
   const Particles& p = in.s.particles;
   std::vector<double> sum(p.size(), 1.0);
   sweeps::density_pairs({&in.grid, threads, in.s.params.smoothing_length, p.x.data(), p.y.data(),
-                         p.mass.data(), sum.data(), uniform},
+                         p.mass.data(), sum.data(), uniform, kernel},
                         isa);
   return sum;
 }
@@ -50,8 +51,14 @@ std::vector<double> density_sums(const Inputs& in, bool uniform, int threads, sw
 struct ForceSums {
   std::vector<double> ax, ay, rate, heat;
 };
+/// The kernel and the density diffusion of a force sweep (off: the scenes' default).
+struct Extras {
+  KernelKind kernel = KernelKind::cubic_spline;
+  double diffusion = 0.0;  ///< delta h c; 0 = off
+  const std::vector<double>* gradient = nullptr;
+};
 ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uniform, int threads,
-                     sweeps::Isa isa) {
+                     sweeps::Isa isa, const Extras& extras = {}) {
   const Particles& p = in.s.particles;
   const std::size_t n = p.size();
   ForceSums out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
@@ -76,7 +83,13 @@ ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uni
                        .heating = out.heat.data(),
                        .viscosity = viscosity,
                        .continuity = continuity,
-                       .uniform = uniform},
+                       .uniform = uniform,
+                       .kernel = extras.kernel,
+                       .diffusion = extras.diffusion,
+                       .hydrostatic_x = extras.diffusion != 0.0 ? 0.3 : 0.0,
+                       .hydrostatic_y = extras.diffusion != 0.0 ? -1.1 : 0.0,
+                       .density_gradient_x = extras.gradient ? extras.gradient->data() : nullptr,
+                       .density_gradient_y = extras.gradient ? extras.gradient->data() : nullptr},
                       isa);
   return out;
 }
@@ -124,6 +137,51 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
             heat += v;
           if (viscosity) {
             EXPECT_GT(heat, 0.0);  // the compressing flow heats
+          }
+        }
+      }
+    }
+  }
+}
+
+// The Wendland kernels and the density diffusion (with gradients and a hydrostatic part)
+// give the baseline's bits too, for every kernel, with and without viscosity, equal and
+// unequal masses, on 1 and 2 threads; the diffusion changes the rate and heats.
+TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
+  if (!sweeps::available(sweeps::Isa::avx2)) {
+    GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
+  }
+  using sweeps::Isa;
+  for (const bool equal : {true, false}) {
+    const Inputs in(equal);
+    std::vector<double> gradient(in.s.particles.size());
+    for (std::size_t i = 0; i < gradient.size(); ++i)
+      gradient[i] = 0.5 * std::sin(2.3 * static_cast<double>(i));
+    for (const KernelKind kernel :
+         {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
+      for (const int threads : {1, 2}) {
+        EXPECT_TRUE(same_bits(density_sums(in, equal, threads, Isa::baseline, kernel),
+                              density_sums(in, equal, threads, Isa::avx2, kernel)));
+        for (const bool viscosity : {false, true}) {
+          for (const double diffusion : {0.0, 0.004}) {
+            const Extras extras{kernel, diffusion, diffusion != 0.0 ? &gradient : nullptr};
+            const ForceSums a =
+                force_sums(in, viscosity, true, equal, threads, Isa::baseline, extras);
+            const ForceSums b = force_sums(in, viscosity, true, equal, threads, Isa::avx2, extras);
+            SCOPED_TRACE(::testing::Message()
+                         << "equal masses " << equal << ", kernel " << static_cast<int>(kernel)
+                         << ", viscosity " << viscosity << ", diffusion " << diffusion
+                         << ", threads " << threads);
+            EXPECT_TRUE(same_bits(a.ax, b.ax));
+            EXPECT_TRUE(same_bits(a.ay, b.ay));
+            EXPECT_TRUE(same_bits(a.rate, b.rate));
+            EXPECT_TRUE(same_bits(a.heat, b.heat));
+            if (diffusion != 0.0) {
+              const ForceSums off = force_sums(in, viscosity, true, equal, threads, Isa::baseline,
+                                               Extras{kernel, 0.0, nullptr});
+              EXPECT_FALSE(same_bits(a.rate, off.rate));
+              EXPECT_FALSE(same_bits(a.heat, off.heat));
+            }
           }
         }
       }

@@ -41,6 +41,17 @@ constexpr std::array initial_density_choices{
     Choice<InitialDensity>{"rest", InitialDensity::rest},
     Choice<InitialDensity>{"hydrostatic", InitialDensity::hydrostatic},
 };
+constexpr std::array kernel_choices{
+    Choice<KernelKind>{"cubic_spline", KernelKind::cubic_spline},
+    Choice<KernelKind>{"wendland_c2", KernelKind::wendland_c2},
+    Choice<KernelKind>{"wendland_c4", KernelKind::wendland_c4},
+};
+constexpr std::array diffusion_choices{
+    Choice<DensityDiffusion>{"none", DensityDiffusion::none},
+    Choice<DensityDiffusion>{"molteni", DensityDiffusion::molteni},
+    Choice<DensityDiffusion>{"antuono", DensityDiffusion::antuono},
+    Choice<DensityDiffusion>{"fourtakas", DensityDiffusion::fourtakas},
+};
 constexpr std::array<std::string_view, 4> side_names{"left", "right", "bottom", "top"};
 constexpr std::array<std::string_view, 3> color_names{"density", "speed", "pressure"};
 constexpr std::array<std::string_view, 2> mode_names{"field", "particles"};
@@ -465,6 +476,14 @@ std::vector<Key> domain_and_fluid_keys() {
           "fluid.initial_density", [](auto& s) -> auto& { return s.sim.fluid.initial_density; },
           initial_density_choices, "fluid.initial_density",
           "where the continuity density starts (only with density = \"continuity\")"),
+      choice(
+          "fluid.density_diffusion", [](auto& s) -> auto& { return s.sim.fluid.diffusion.form; },
+          diffusion_choices, "fluid.diffusion.form",
+          "delta-SPH density diffusion in (S-3): Molteni & Colagrossi 2009, with Antuono et al. "
+          "2010's gradient correction, or Fourtakas et al. 2019's hydrostatic form"),
+      core_number(
+          "fluid.diffusion_delta", [](auto& s) -> auto& { return s.sim.fluid.diffusion.delta; },
+          "fluid.diffusion.delta", "-", "delta of the density diffusion (0.1 is usual)"),
       core_number(
           "fluid.viscosity.alpha", [](auto& s) -> auto& { return s.sim.fluid.viscosity.alpha; },
           "fluid.viscosity.alpha", "-", "(S-21) linear (bulk) coefficient; ~0.5 typical"),
@@ -478,6 +497,7 @@ std::vector<Key> domain_and_fluid_keys() {
   // The core's rules that tie these to other keys (check_fields).
   at(keys, "fluid.gamma").rule += "; > 1 with tait";
   at(keys, "fluid.initial_density").rule += "; not summation: only with continuity";
+  at(keys, "fluid.density_diffusion").rule += "; not none: only with continuity";
   return keys;
 }
 
@@ -490,6 +510,9 @@ std::vector<Key> particle_keys() {
       choice(
           "particles.lattice", [](auto& s) -> auto& { return s.lattice.lattice; }, lattice_choices,
           "", "lattice type"),
+      choice(
+          "particles.kernel", [](auto& s) -> auto& { return s.sim.kernel; }, kernel_choices, "",
+          "W: the cubic spline (METHOD.md), or Wendland C2 / C4 (no pairing at large h/dx)"),
       number(
           "particles.spacing", [](auto& s) -> auto& { return s.lattice.spacing; },
           Bound{0.0, inf, false, false}, "length",

@@ -49,6 +49,32 @@ std::string_view to_string(InitialDensity v) {
   return "unknown";
 }
 
+std::string_view to_string(KernelKind v) {
+  switch (v) {
+    case KernelKind::cubic_spline:
+      return "cubic_spline";
+    case KernelKind::wendland_c2:
+      return "wendland_c2";
+    case KernelKind::wendland_c4:
+      return "wendland_c4";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(DensityDiffusion v) {
+  switch (v) {
+    case DensityDiffusion::none:
+      return "none";
+    case DensityDiffusion::molteni:
+      return "molteni";
+    case DensityDiffusion::antuono:
+      return "antuono";
+    case DensityDiffusion::fourtakas:
+      return "fourtakas";
+  }
+  return "unknown";
+}
+
 }  // namespace sph
 
 // ---------------------------------------------------------------------------------------------
@@ -80,6 +106,7 @@ constexpr std::array rules{
     FieldRule{"fluid.gravity_y", finite, [](const SimulationParams& p) { return p.fluid.gravity_y; }},
     FieldRule{"fluid.viscosity.alpha", non_negative, [](const SimulationParams& p) { return p.fluid.viscosity.alpha; }},
     FieldRule{"fluid.viscosity.beta", non_negative, [](const SimulationParams& p) { return p.fluid.viscosity.beta; }},
+    FieldRule{"fluid.diffusion.delta", Bound{0.0, 1.0, false, true}, [](const SimulationParams& p) { return p.fluid.diffusion.delta; }},
     FieldRule{"fluid.viscosity.eta2", positive, [](const SimulationParams& p) { return p.fluid.viscosity.eta2; }},
     FieldRule{"smoothing_length", positive, [](const SimulationParams& p) { return p.smoothing_length; }},
     FieldRule{"walls.strength", positive, [](const SimulationParams& p) { return p.walls.strength; }, true},
@@ -124,6 +151,10 @@ void check_combinations(const SimulationParams& p, bool walls) {
     fail("fluid.initial_density",
          "only the continuity density starts from it; summation density is recomputed from "
          "the positions");
+  }
+  if (fluid.diffusion.active() && fluid.density != DensityMethod::continuity) {
+    fail("fluid.diffusion.form",
+         "needs continuity density (it is a term of the continuity equation)");
   }
   if (walls && !(p.walls.exponent_1 > p.walls.exponent_2)) {
     fail("walls.exponent_1", "must be > the second exponent " + shortest(p.walls.exponent_2) +

@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "spline_pieces.hpp"
+
 namespace sph {
 
 struct Particles;
@@ -68,6 +70,21 @@ enum class InitialDensity {
   hydrostatic,  ///< p(rho) - p(rho0) = rho0 |g| d, d the depth below the highest fluid particle
 };
 
+/// Density diffusion in the continuity equation (delta-SPH), docs/NUMERICS.md "Density
+/// diffusion": d rho_i/dt gains D_i = delta h c sum_j psi_ij . grad_i W_ij m_j / rho_j with
+///   molteni:   psi_ij = 2 (rho_j - rho_i) (r_j - r_i) / r^2     (Molteni & Colagrossi 2009)
+///   antuono:   that less (<grad rho>^L_i + <grad rho>^L_j), the renormalised density
+///              gradients, so a linear density field is left alone (Antuono et al. 2010)
+///   fourtakas: rho_j - rho_i less its hydrostatic part rho0 g . (r_j - r_i) / c_s^2
+///              (Fourtakas et al. 2019), so a hydrostatic column is left alone.
+/// The pair terms are antisymmetric: mass is exactly conserved. Only with continuity density.
+enum class DensityDiffusion { none, molteni, antuono, fourtakas };
+struct DiffusionParams {
+  DensityDiffusion form = DensityDiffusion::none;  ///< off by default
+  double delta = 0.1;                              ///< delta [-] (0.1 is usual)
+  bool active() const { return form != DensityDiffusion::none; }
+};
+
 struct FluidParams {
   double rest_density = 1.0;                          ///< rho0 [mass/length^2]
   EquationOfState eos = EquationOfState::isothermal;  ///< (S-15) or (S-16)
@@ -88,6 +105,7 @@ struct FluidParams {
   double gravity_x = 0.0;
   double gravity_y = 0.0;
   InitialDensity initial_density = InitialDensity::summation;  ///< continuity density only
+  DiffusionParams diffusion;  ///< continuity density only; off by default
   bool has_gravity() const { return gravity_x != 0.0 || gravity_y != 0.0; }
 };
 
@@ -165,8 +183,11 @@ struct SimulationParams {
   FluidParams fluid;
   TimeParams time;
   DivergenceParams divergence;
-  WallParams walls;                 ///< used when the particles include walls
-  ShiftingParams shifting;          ///< off by default
+  WallParams walls;         ///< used when the particles include walls
+  ShiftingParams shifting;  ///< off by default
+  /// The kernel of the density and force sweeps and the lattice mass (the shift keeps the
+  /// cubic spline: it only regularises the arrangement).
+  KernelKind kernel = KernelKind::cubic_spline;
   double smoothing_length = 0.026;  ///< h [length]; set from LatticeParams by the lattice builder
   int threads = 0;                  ///< OpenMP threads; 0 = the OpenMP default
   /// A run uses at most one thread per this many particles (and at least one). Each
@@ -238,5 +259,7 @@ std::string_view to_string(DensityMethod v);
 std::string_view to_string(Integrator v);
 std::string_view to_string(Lattice v);
 std::string_view to_string(InitialDensity v);
+std::string_view to_string(KernelKind v);
+std::string_view to_string(DensityDiffusion v);
 
 }  // namespace sph

@@ -115,7 +115,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   // (pair_sweeps.hpp), then times sigma/h^2.
   const double h = model_.kernel.smoothing_length();
   const double inv_h = 1.0 / h;
-  const double value_norm = CubicSpline::kSigma / (h * h);
+  const double value_norm = model_.kernel.sigma() / (h * h);
   const double* x = p.x.data();
   const double* y = p.y.data();
   double* sum = density;
@@ -132,7 +132,8 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
                          .y = y,
                          .mass = mass,
                          .sum = sum,
-                         .uniform = uniform});
+                         .uniform = uniform,
+                         .kernel = model_.kernel.kind()});
   // sum[k] is sum_j m_j f(q_ij), or sum_j f(q_ij) when the masses are all common_mass.
   const double sum_mass = uniform ? common_mass : 1.0;
 
@@ -150,18 +151,61 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   const double* wall_y = walls_->y.data();
   const double* wall_mass = walls_->mass.data();
   const std::uint32_t* wall_start = walls_->grid.cell_start().data();
+  with_shape(model_.kernel.kind(), [&](auto shape) {
+    for_each_cell(
+        grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
+          const Stencil stencil = walls_->grid.stencil(cell);
+          for (std::uint32_t i = k0; i < k1; ++i) {
+            double wall_sum = 0.0;
+            for (const StencilSegment& s : stencil) {
+              for (std::uint32_t j = wall_start[s.first_cell]; j < wall_start[s.last_cell + 1];
+                   ++j) {
+                const double dx = (x[i] - wall_x[j]) - s.shift_x;
+                const double dy = (y[i] - wall_y[j]) - s.shift_y;
+                wall_sum += wall_mass[j] * shape.value(std::sqrt(dx * dx + dy * dy) * inv_h);
+              }
+            }
+            density[i] = value_norm * (sum_mass * sum[i] + wall_sum);
+            set_pressure(i);
+          }
+        });
+  });
+}
+
+void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& grid) {
+  const auto n = grid.cell_start().back();
+  density_gradient_x_.assign(n, 0.0);
+  density_gradient_y_.assign(n, 0.0);
+  if (model_.diffusion.form != DensityDiffusion::antuono) return;
+  // Antuono et al. (2010): <grad rho>^L_i = L_i sum_j (rho_j - rho_i) grad_i W_ij V_j with
+  // L_i = [sum_j V_j (r_j - r_i) (x) grad_i W_ij]^-1 (exact for a linear field), V_j =
+  // m_j / rho_j, over the fluid neighbours; zero where the matrix is near singular.
+  const std::uint32_t* start = grid.cell_start().data();
+  const Kernel& kernel = model_.kernel;
+  const double support2 = kernel.support_radius() * kernel.support_radius();
   for_each_cell(grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
-    const Stencil stencil = walls_->grid.stencil(cell);
+    const Stencil stencil = grid.stencil(cell);
     for (std::uint32_t i = k0; i < k1; ++i) {
-      double wall_sum = 0.0;
+      double mxx = 0.0, mxy = 0.0, myy = 0.0, bx = 0.0, by = 0.0;
       for (const StencilSegment& s : stencil) {
-        for (std::uint32_t j = wall_start[s.first_cell]; j < wall_start[s.last_cell + 1]; ++j) {
-          const double dx = (x[i] - wall_x[j]) - s.shift_x, dy = (y[i] - wall_y[j]) - s.shift_y;
-          wall_sum += wall_mass[j] * spline_value(std::sqrt(dx * dx + dy * dy) * inv_h);
+        for (std::uint32_t j = start[s.first_cell]; j < start[s.last_cell + 1]; ++j) {
+          const double dx = (p.x[i] - p.x[j]) - s.shift_x, dy = (p.y[i] - p.y[j]) - s.shift_y;
+          const double r2 = dx * dx + dy * dy;
+          if (j == i || r2 >= support2) continue;
+          const double vf = p.mass[j] / p.density[j] * kernel.gradient_factor(std::sqrt(r2));
+          // (r_j - r_i) (x) grad_i W_ij V_j = -(vf) r_ij r_ij^T: symmetric.
+          mxx -= vf * dx * dx;
+          mxy -= vf * dx * dy;
+          myy -= vf * dy * dy;
+          const double drho = p.density[j] - p.density[i];
+          bx += drho * vf * dx;
+          by += drho * vf * dy;
         }
       }
-      density[i] = value_norm * (sum_mass * sum[i] + wall_sum);
-      set_pressure(i);
+      const double det = mxx * myy - mxy * mxy;
+      if (!(det > 1e-6 * (mxx * mxx + myy * myy))) continue;  // near singular: no correction
+      density_gradient_x_[i] = (myy * bx - mxy * by) / det;
+      density_gradient_y_[i] = (mxx * by - mxy * bx) / det;
     }
   });
 }
@@ -169,8 +213,21 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
 double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   const bool viscosity = model_.viscosity.active();
   const bool continuity = model_.density_method == DensityMethod::continuity;
+  const bool diffusion = continuity && model_.diffusion.active();
   const auto n = static_cast<std::int64_t>(grid.cell_start().back());
-  if (viscosity) heating_.resize(static_cast<std::size_t>(n));
+  if (viscosity || diffusion) heating_.resize(static_cast<std::size_t>(n));
+  // Fourtakas et al. (2019): the hydrostatic density difference rho0 g . (r_j - r_i) / c_s^2
+  // of a pair (c_s^2 = dp/drho at rho0) is rho^H_j - rho^H_i = -k . r_ij.
+  double kx = 0.0, ky = 0.0;
+  if (diffusion) {
+    density_gradient(p, grid);
+    if (model_.diffusion.form == DensityDiffusion::fourtakas) {
+      const double rho0 = model_.rest_density;
+      const double factor = rho0 / model_.eos.sound_speed_squared(rho0);
+      kx = factor * model_.gravity_x;
+      ky = factor * model_.gravity_y;
+    }
+  }
   const double common_mass = common_mass_;  // of the density sweep, like p/rho^2
   const bool uniform = common_mass > 0.0;
   const int threads = thread_count(model_.threads);
@@ -182,7 +239,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   for (std::int64_t k = 0; k < n; ++k) {
     ax[k] = ay[k] = 0.0;
     if (continuity) density_rate[k] = 0.0;
-    if (viscosity) heating[k] = 0.0;
+    if (viscosity || diffusion) heating[k] = 0.0;
   }
   sweeps::force_pairs({.grid = &grid,
                        .threads = threads,
@@ -203,7 +260,17 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                        .heating = heating,
                        .viscosity = viscosity,
                        .continuity = continuity,
-                       .uniform = uniform});
+                       .uniform = uniform,
+                       .kernel = model_.kernel.kind(),
+                       // D_i's delta h c (Molteni & Colagrossi 2009, eq. 7)
+                       .diffusion = diffusion
+                                        ? model_.diffusion.delta *
+                                              model_.kernel.smoothing_length() * model_.sound_speed
+                                        : 0.0,
+                       .hydrostatic_x = kx,
+                       .hydrostatic_y = ky,
+                       .density_gradient_x = diffusion ? density_gradient_x_.data() : nullptr,
+                       .density_gradient_y = diffusion ? density_gradient_y_.data() : nullptr});
   if (uniform) {
     // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
     const double m = common_mass, m2 = common_mass * common_mass;
@@ -212,10 +279,10 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
       ax[k] *= m;
       ay[k] *= m;
       if (continuity) density_rate[k] *= m;
-      if (viscosity) heating[k] *= m2;
+      if (viscosity || diffusion) heating[k] *= m2;
     }
   }
-  if (!viscosity) return 0.0;
+  if (!viscosity && !diffusion) return 0.0;
   double rate = 0.0;  // serial, in cell order: deterministic
   for (const double value : heating_)
     rate += value;
@@ -236,7 +303,13 @@ void ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
     const bool continuity = model_.density_method == DensityMethod::continuity;
     const double h = model_.kernel.smoothing_length();
     const double inv_h = 1.0 / h;
-    const double gradient_norm = CubicSpline::kSigma / (h * h * h);
+    const double gradient_norm = model_.kernel.sigma() / (h * h * h);
+    const KernelKind kind = model_.kernel.kind();
+    auto gradient_factor = [&](double r) {  // the kernel's F(r), as in the pair sweeps
+      return with_shape(kind, [&](auto shape) {
+        return shape.gradient_factor(r, r * inv_h, gradient_norm, inv_h);
+      });
+    };
     const auto& wall_start = walls_->grid.cell_start();
     const double* wx = walls_->x.data();
     const double* wy = walls_->y.data();
@@ -260,8 +333,7 @@ void ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
                           sum_ay += factor * dy;
                           if (in_density) {
                             const double r = std::sqrt(r2);
-                            const double f =
-                                gradient_norm * spline_derivative(r * inv_h) / std::max(r, 1e-300);
+                            const double f = gradient_factor(r);
                             grad_x += wm[j] * f * dx;
                             grad_y += wm[j] * f * dy;
                           }

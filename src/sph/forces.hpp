@@ -31,7 +31,7 @@ namespace sph {
 /// What a force evaluation needs besides the particles and the grid.
 struct ForceModel {
   Domain domain;
-  CubicSpline kernel;
+  Kernel kernel;  ///< the spline or a Wendland kernel (particles.kernel)
   EquationOfStateModel eos;
   ViscosityParams viscosity;
   double sound_speed;  ///< c in Pi_ij (S-20)
@@ -40,6 +40,10 @@ struct ForceModel {
   WallParams walls = {};   ///< the wall force (S-22), used once set_walls() gave wall particles
   double gravity_x = 0.0;  ///< body force per unit mass g [length/time^2]; 0 = off
   double gravity_y = 0.0;
+  /// Density diffusion (continuity density only), off unless set; rho0 for its
+  /// hydrostatic form (Fourtakas et al. 2019).
+  DiffusionParams diffusion = {};
+  double rest_density = 1.0;
 };
 
 class ForceEvaluator {
@@ -50,9 +54,10 @@ class ForceEvaluator {
   /// those particles, [0, grid.cell_start().back()), then sorted into its cell order (cell
   /// c holds indices cell_start()[c] .. cell_start()[c+1]); later particles (walls) are
   /// not touched. Density by (S-11) (summation) or pressure from the integrated density
-  /// (continuity), then accelerations and, for continuity, d rho/dt. Returns the
-  /// artificial-viscosity heating rate dE/dt = (1/2) sum_i sum_j m_i m_j Pi_ij v_ij .
-  /// grad_i W_ij (>= 0).
+  /// (continuity), then accelerations and, for continuity, d rho/dt. Returns the heating
+  /// rate: of artificial viscosity dE/dt = (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij
+  /// (>= 0), and with density diffusion minus the rate sum_i m_i (du/drho)_i D_i at which the
+  /// diffusion changes the internal energy (so total_energy counts it as dissipated).
   double evaluate(Particles& particles, const NeighborGrid& grid);
 
   /// Whether evaluate() reads the velocities (artificial viscosity, continuity density).
@@ -87,7 +92,11 @@ class ForceEvaluator {
   ForceModel model_;
   std::vector<double> pressure_over_rho2_;  ///< (p - pb) / rho^2 of the last density sweep
   double common_mass_ = 0.0;     ///< the last density sweep's particles' common mass; 0: unequal
-  std::vector<double> heating_;  ///< m_i sum_j m_j Pi_ij v_ij . grad W (viscosity)
+  std::vector<double> heating_;  ///< m_i sum_j m_j Pi_ij v_ij . grad W (viscosity), diffusion
+  /// The renormalised density gradient <grad rho>^L (Antuono et al. 2010), or zeros for the
+  /// other diffusion forms.
+  std::vector<double> density_gradient_x_, density_gradient_y_;
+  void density_gradient(const Particles& particles, const NeighborGrid& grid);
   struct Walls;
   std::shared_ptr<const Walls> walls_;  ///< null: no walls
 };

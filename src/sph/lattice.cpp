@@ -35,10 +35,11 @@ LatticeLayout lattice_layout(const Domain& domain, const LatticeParams& params) 
   return layout;
 }
 
-double lattice_mass(const LatticeLayout& layout, double smoothing_length, double rest_density) {
+double lattice_mass(const LatticeLayout& layout, double smoothing_length, double rest_density,
+                    KernelKind kind) {
   // The lattice is a Bravais lattice with basis (step_x, 0) and (offset_x, step_y), so the
   // kernel sum (S-11) is the same at every site; m = rho0 / sum_j W(r_0j).
-  const CubicSpline kernel(smoothing_length);
+  const Kernel kernel(kind, smoothing_length);
   const double support = kernel.support_radius();
   const int reach_y = static_cast<int>(std::ceil(support / layout.step_y)) + 1;
   const int reach_x = static_cast<int>(std::ceil(support / layout.step_x)) + 2;
@@ -62,7 +63,8 @@ Particles build_lattice(SimulationParams& sim, const LatticeParams& params,
   const Domain& domain = sim.domain;
   const LatticeLayout layout = lattice_layout(domain, params);
   sim.smoothing_length = params.h_over_dx * layout.spacing;
-  const double mass = lattice_mass(layout, sim.smoothing_length, sim.fluid.rest_density);
+  const double mass =
+      lattice_mass(layout, sim.smoothing_length, sim.fluid.rest_density, sim.kernel);
 
   std::mt19937_64 random(params.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);

@@ -31,8 +31,10 @@ struct LatticeLayout {
 /// Throws std::invalid_argument on a spacing <= 0 or a box that holds fewer than 2 sites.
 LatticeLayout lattice_layout(const Domain& domain, const LatticeParams& params);
 
-/// Particle mass m with sum_j m W(r_ij, h) = rho0 at every site of the infinite lattice.
-double lattice_mass(const LatticeLayout& layout, double smoothing_length, double rest_density);
+/// Particle mass m with sum_j m W(r_ij, h) = rho0 at every site of the infinite lattice,
+/// W the kernel of `kind`.
+double lattice_mass(const LatticeLayout& layout, double smoothing_length, double rest_density,
+                    KernelKind kind = KernelKind::cubic_spline);
 
 /// Lays the particles: sites where `fill` holds, displaced by the seeded jitter (wrapped
 /// into the box), with velocity `velocity` at the displaced position. Along a periodic axis

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "neighbor_grid.hpp"
+#include "spline_pieces.hpp"
 
 namespace sph::sweeps {
 
@@ -26,6 +27,7 @@ struct DensityPairs {
   const double* mass;
   double* sum;
   bool uniform;
+  KernelKind kernel = KernelKind::cubic_spline;  ///< f(q) of W = sigma/h^2 f(q)
 };
 
 /// The momentum equation's pair terms, each pair once (ForceEvaluator::force_sweep): adds
@@ -48,10 +50,22 @@ struct ForcePairs {
   double* ax;
   double* ay;
   double* density_rate;  ///< continuity only
-  double* heating;       ///< viscosity only
+  double* heating;       ///< viscosity or diffusion
   bool viscosity;
   bool continuity;
   bool uniform;
+  KernelKind kernel = KernelKind::cubic_spline;  ///< grad W of W = sigma/h^2 f(q)
+  /// Density diffusion (DiffusionParams, continuity only): with C = delta h c and
+  /// s = -F [2 (rho_j - rho_i) + (2 k + G_i + G_j) . r_ij] (= psi_ij . grad_i W_ij),
+  ///   d rho_i/dt += C s m_j / rho_j,  d rho_j/dt -= C s m_i / rho_i,
+  /// and the heating gains minus the internal-energy rate of these terms. k is the
+  /// hydrostatic density gradient (Fourtakas; else 0), G the renormalised density gradient
+  /// (Antuono; null: 0). diffusion = 0: off.
+  double diffusion = 0.0;  ///< C = delta h c
+  double hydrostatic_x = 0.0;
+  double hydrostatic_y = 0.0;
+  const double* density_gradient_x = nullptr;
+  const double* density_gradient_y = nullptr;
 };
 
 /// The instruction sets the sweeps are compiled for.

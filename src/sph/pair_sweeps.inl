@@ -14,7 +14,6 @@
 #include <experimental/simd>
 #pragma GCC diagnostic pop
 
-#include "kernel.hpp"
 #include "pair_sweeps.hpp"
 #include "spline_pieces.hpp"
 
@@ -213,8 +212,9 @@ struct PairSums {
 };
 
 /// (S-11) rho_i = sum_j m_j W_ij, each pair once: W_ij = W_ji adds m_j W to rho_i and
-/// m_i W to rho_j. Summed as sum m f(q) (the caller adds the self term and sigma/h^2).
-template <bool kUniform>
+/// m_i W to rho_j. Summed as sum m f(q) (the caller adds the self term and sigma/h^2), f
+/// the kernel's Shape (spline_pieces.hpp).
+template <class Shape, bool kUniform>
 void density_impl(const DensityPairs& in) {
   const double h = in.smoothing_length;
   const double inv_h = 1.0 / h;
@@ -236,7 +236,7 @@ void density_impl(const DensityPairs& in) {
                 for_each_block(j0, j1, x, y, xi, yi, sx, sy, skip_r2,
                                [&](std::uint32_t j, auto part, auto, auto, auto r2) {
                                  using T = decltype(r2);
-                                 const T w = spline_value(sqrt_of(r2) * inv_h);
+                                 const T w = Shape::value(sqrt_of(r2) * inv_h);
                                  part_of(part, vector_sums, scalar_sum).value +=
                                      mass_of<kUniform, T>(mass + j) * w;
                                  store(sum + j, load<T>(sum + j) + mi * w);
@@ -251,13 +251,18 @@ void density_impl(const DensityPairs& in) {
 /// stencil) with g = grad_i W_ij and T = P_i + P_j (+ Pi_ij), P = (p - pb)/rho^2,
 ///   a_i -= m_j T g,  a_j += m_i T g       (Monaghan 1992 eq. 3.3; grad_j W_ji = -g),
 /// which conserves momentum pair by pair, and for continuity density (S-3)
-///   d rho_i/dt += m_j v_ij . g,  d rho_j/dt += m_i v_ij . g   (v_ji . grad_j W_ji = v_ij . g).
-template <bool kViscosity, bool kContinuity, bool kUniform>
+///   d rho_i/dt += m_j v_ij . g,  d rho_j/dt += m_i v_ij . g   (v_ji . grad_j W_ji = v_ij . g),
+/// and with kDiffusion (continuity only) the density diffusion of ForcePairs::diffusion.
+template <class Shape, bool kViscosity, bool kContinuity, bool kDiffusion, bool kUniform>
 void force_impl(const ForcePairs& in) {
+  static_assert(kContinuity || !kDiffusion);
   const double h = in.smoothing_length;
   const double inv_h = 1.0 / h;
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
-  const double gradient_norm = CubicSpline::kSigma / (h * h * h);
+  const double gradient_norm = Shape::kSigma / (h * h * h);
+  const double diffusion = in.diffusion;
+  const double two_kx = 2.0 * in.hydrostatic_x, two_ky = 2.0 * in.hydrostatic_y;
+  const double *gradient_x = in.density_gradient_x, *gradient_y = in.density_gradient_y;
   const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // for_each_block()
   const double eta2_h2 = in.eta2 * h * h;
   const double alpha_c = in.alpha_c;
@@ -277,7 +282,9 @@ void force_impl(const ForcePairs& in) {
           const double pi_over_rho2 = p_over_rho2[i];
           [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
           [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
-          [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
+          [[maybe_unused]] const double rhoi = kViscosity || kDiffusion ? density[i] : 0.0;
+          [[maybe_unused]] const double gxi = kDiffusion ? gradient_x[i] + two_kx : 0.0;
+          [[maybe_unused]] const double gyi = kDiffusion ? gradient_y[i] + two_ky : 0.0;
           std::array<PairSums<Vector>, kParts> vector_sums{};
           PairSums<double> scalar_sums;
           for_each_forward_segment(
@@ -288,9 +295,7 @@ void force_impl(const ForcePairs& in) {
                       using T = decltype(r2);
                       auto& sums = part_of(part, vector_sums, scalar_sums);
                       const T r = sqrt_of(r2);
-                      // r = 0 only for coincident particles: f'(0) = 0, so F = 0 there.
-                      const T f =
-                          gradient_norm * spline_derivative(r * inv_h) / max_of(r, T(1e-300));
+                      const T f = Shape::gradient_factor(r, r * inv_h, gradient_norm, inv_h);
                       const T mj = mass_of<kUniform, T>(mass + j);
                       T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
                       if constexpr (kViscosity || kContinuity) {
@@ -306,9 +311,25 @@ void force_impl(const ForcePairs& in) {
                           term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
                           sums.heat += mj * viscous * v_dot_grad;
                         }
-                        if constexpr (kContinuity) {
+                        if constexpr (kContinuity && !kDiffusion) {
                           sums.rate += mj * v_dot_grad;  // (S-3)
                           store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
+                        }
+                        if constexpr (kDiffusion) {
+                          // psi_ij . grad_i W_ij (ForcePairs::diffusion): Molteni & Colagrossi
+                          // (2009) with (r_j - r_i) . r_ij / r^2 = -1, less Antuono et al.'s
+                          // (2010) gradients or Fourtakas et al.'s (2019) hydrostatic part.
+                          const T rhoj = load<T>(density + j);
+                          const T ggx = gxi + load<T>(gradient_x + j);
+                          const T ggy = gyi + load<T>(gradient_y + j);
+                          const T psi_grad = -f * (2.0 * (rhoj - rhoi) + (ggx * dx + ggy * dy));
+                          const T cs = diffusion * psi_grad;
+                          sums.rate += mj * (v_dot_grad + cs / rhoj);  // (S-3) + D_i
+                          store(density_rate + j,
+                                load<T>(density_rate + j) + mi * (v_dot_grad - cs / rhoi));
+                          // Minus the internal-energy rate m_i P_i D_i + m_j P_j D_j of the pair.
+                          sums.heat -=
+                              mj * (cs * (pi_over_rho2 / rhoj - load<T>(p_over_rho2 + j) / rhoi));
                         }
                       }
                       const T tgx = term * f * dx, tgy = term * f * dy;
@@ -328,7 +349,7 @@ void force_impl(const ForcePairs& in) {
           // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
           [[maybe_unused]] const double sum_heat =
               sum_of(vector_sums, &Sums::heat) + scalar_sums.heat;
-          if constexpr (kViscosity) heating[i] = mi * sum_heat;
+          if constexpr (kViscosity || kDiffusion) heating[i] = mi * sum_heat;
         }
       });
 }
@@ -346,15 +367,23 @@ void with_flag(bool flag, F&& f) {
 }  // namespace
 
 void density_pairs(const DensityPairs& in) {
-  with_flag(in.uniform, [&](auto uniform) { density_impl<decltype(uniform)::value>(in); });
+  with_shape(in.kernel, [&](auto shape) {
+    with_flag(in.uniform,
+              [&](auto uniform) { density_impl<decltype(shape), decltype(uniform)::value>(in); });
+  });
 }
 
 void force_pairs(const ForcePairs& in) {
-  with_flag(in.viscosity, [&](auto viscous) {
-    with_flag(in.continuity, [&](auto continuous) {
+  // The variants: no continuity, continuity, continuity with diffusion.
+  const int density_terms = in.continuity ? (in.diffusion != 0.0 ? 2 : 1) : 0;
+  with_shape(in.kernel, [&](auto shape) {
+    with_flag(in.viscosity, [&](auto viscous) {
       with_flag(in.uniform, [&](auto uniform) {
-        force_impl<decltype(viscous)::value, decltype(continuous)::value, decltype(uniform)::value>(
-            in);
+        constexpr bool kViscous = decltype(viscous)::value, kUniform = decltype(uniform)::value;
+        using Shape = decltype(shape);
+        if (density_terms == 2) return force_impl<Shape, kViscous, true, true, kUniform>(in);
+        if (density_terms == 1) return force_impl<Shape, kViscous, true, false, kUniform>(in);
+        force_impl<Shape, kViscous, false, false, kUniform>(in);
       });
     });
   });
