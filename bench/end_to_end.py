@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """End-to-end speed of sph-render on the default scene.
 
-Runs `sph-render --no-render` on assets/scenes/taylor_green.toml (summation density,
+Runs `sph-render --no-render` on assets/scenes/taylor_green_plain.toml (summation density,
 isothermal EOS, no viscosity, leapfrog, diagnostics.csv row at every step) for each
 particle count and thread count, each in its own process, and reads from its run.json the
 time-step loop's particle-steps per second (neighbour search, reordering, density, forces,
@@ -82,7 +82,7 @@ def main():
     render = str(sph_render_path(args.build))
     if not os.access(render, os.X_OK):
         sys.exit("end_to_end: no %s; build first (scripts/build.sh)" % render)
-    scene = str(SCENES / "taylor_green.toml")
+    scene = str(SCENES / "taylor_green_plain.toml")
     counts, thread_counts = parse_list(args.particles), parse_list(args.threads)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
 

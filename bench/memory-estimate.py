@@ -46,7 +46,7 @@ def cases(quick):
         for label, spacing in LARGE:
             for render in (True, False):
                 for vtk in (False, True):
-                    out.append(("taylor_green " + label, SCENES / "taylor_green.toml",
+                    out.append(("taylor_green " + label, SCENES / "taylor_green_plain.toml",
                                 ["particles.spacing=" + spacing], render, vtk))
     return out
 

@@ -197,7 +197,7 @@ def main():
     for c in comments:
         w("- %s" % c.replace("|", "\\|"))
     w("")
-    w("The case: `assets/scenes/taylor_green.toml` (summation density, isothermal EOS, no "
+    w("The case: `assets/scenes/taylor_green_plain.toml` (summation density, isothermal EOS, no "
       "viscosity, leapfrog, a diagnostics.csv row every step), lattice spacing 1/sqrt(N) on its "
       "hex lattice (so about 1.155 N particles), `--no-render`. Particle-steps per second are "
       "run.json's: the time-step loop, from the first step to the last (neighbour search, "

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The renderer's cost in a real run: with the default cadence the renderer must not
-# more than double the run time of the default scene compared with --no-render. Runs the default scene (assets/scenes/taylor_green.toml, 512 x 512 field
+# more than double the run time of the default scene compared with --no-render. Runs the default scene (assets/scenes/taylor_green_plain.toml, 512 x 512 field
 # frames at output.fps = 30 per unit of simulated time) with and without frames and prints
 # both wall times -- the whole process (start-up, renderer set-up and the last PNG writes
 # included) and run.json's wall_seconds (the time-step loop) -- and their ratios. Each run
@@ -29,7 +29,7 @@ while [ $# -gt 0 ]; do
 done
 render="$build/src/app/sph-render"
 [ -x "$render" ] || { echo "render-overhead: no $render; build first" >&2; exit 1; }
-scene="$root/assets/scenes/taylor_green.toml"
+scene="$root/assets/scenes/taylor_green_plain.toml"
 work="$(mktemp -d "${TMPDIR:-/tmp}/render-overhead.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 

@@ -1,6 +1,8 @@
 // Google Benchmark of the SPH core's parts on the default scene (taylor_green.toml) at
 // several particle counts: neighbour grid build, density pass, force pass, one whole step;
-// and the two pair sweeps alone in each instruction set's copy (pair_sweeps.hpp).
+// and the two pair sweeps alone in each instruction set's copy (pair_sweeps.hpp); and the
+// force pair sweep with continuity density for each kernel, with and without the density
+// diffusion (the new terms' cost per particle-pass).
 //   sph_bench --benchmark_out=sph_bench.csv --benchmark_out_format=csv
 // Counters: items_per_second (particle-steps, or particle-passes, per second) and particles
 // (the lattice's actual count). Peak memory is measured by bench/end_to_end.py, one process
@@ -154,6 +156,49 @@ void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
   report(state, f.particles.size());
 }
 
+/// The force pair sweep with continuity density (S-3), the kernel `kernel`, with or without
+/// the density diffusion (delta 0.1, Antuono's gradient arrays filled, pair_sweeps.hpp), in
+/// the best instruction set's copy: what a kernel or the diffusion costs per particle-pass.
+void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool diffusion) {
+  const int threads = static_cast<int>(state.range(1));
+  Fixture f(state.range(0), threads);
+  sph::Particles& p = f.particles;
+  const std::size_t n = p.size();
+  std::vector<double> p_over_rho2(n), rate(n), heating(n), gradient(n, 0.01);
+  const double pb = f.model.eos.background_pressure();
+  for (std::size_t i = 0; i < n; ++i)
+    p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  const double h = f.model.kernel.smoothing_length();
+  for (auto _ : state) {
+    sph::sweeps::force_pairs({.grid = &f.grid,
+                              .threads = threads,
+                              .smoothing_length = h,
+                              .eta2 = 0.0,
+                              .alpha_c = 0.0,
+                              .beta = 0.0,
+                              .x = p.x.data(),
+                              .y = p.y.data(),
+                              .vx = p.vx.data(),
+                              .vy = p.vy.data(),
+                              .mass = p.mass.data(),
+                              .density = p.density.data(),
+                              .p_over_rho2 = p_over_rho2.data(),
+                              .ax = p.ax.data(),
+                              .ay = p.ay.data(),
+                              .density_rate = rate.data(),
+                              .heating = heating.data(),
+                              .viscosity = false,
+                              .continuity = true,
+                              .uniform = true,
+                              .kernel = kernel,
+                              .diffusion = diffusion ? 0.1 * h * f.model.sound_speed : 0.0,
+                              .density_gradient_x = diffusion ? gradient.data() : nullptr,
+                              .density_gradient_y = diffusion ? gradient.data() : nullptr});
+    benchmark::ClobberMemory();
+  }
+  report(state, n);
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (const long n : {10000L, 40000L, 160000L, 640000L, 1000000L}) {
     for (const long threads : {1L, 2L})
@@ -176,6 +221,16 @@ BENCHMARK_CAPTURE(BM_DensityPairs, baseline, sph::sweeps::Isa::baseline)->Apply(
 BENCHMARK_CAPTURE(BM_DensityPairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ForcePairs, baseline, sph::sweeps::Isa::baseline)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ForcePairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, spline, sph::KernelKind::cubic_spline, false)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, spline_diffusion, sph::KernelKind::cubic_spline, true)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2, sph::KernelKind::wendland_c2, false)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2_diffusion, sph::KernelKind::wendland_c2, true)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c4, sph::KernelKind::wendland_c4, false)
+    ->Apply(pair_sizes);
 
 }  // namespace
 

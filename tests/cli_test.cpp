@@ -49,8 +49,9 @@ fs::path write_scene(const std::string& name, const std::string& text) {
 // (steps 0..3) in diagnostics.csv, run.json says completed, the first and final dumps exist.
 // The CSV's leading columns are fixed; the wall and gravity potentials follow them.
 TEST(Cli, EveryShippedSceneRunsAFewSteps) {
-  for (const std::string name : {"taylor_green", "shear_layer", "standing_wave", "random_flow",
-                                 "dam_break", "hydrostatic", "taylor_green_shifted"}) {
+  for (const std::string name :
+       {"taylor_green", "shear_layer", "standing_wave", "random_flow", "dam_break", "hydrostatic",
+        "taylor_green_shifted", "taylor_green_plain"}) {
     const fs::path out = fresh_dir(name);
     const Result r = run(scene(name) + " --out " + out.string() +
                          " --steps 3 --no-render --quiet --set output.csv_every=1");
@@ -64,8 +65,8 @@ TEST(Cli, EveryShippedSceneRunsAFewSteps) {
     const std::string summary = read(out / "run.json");
     // Walls and gravity exchange momentum with the fluid, and so does particle shifting's
     // velocity correction: the summary says so.
-    const bool conserving =
-        name != "dam_break" && name != "hydrostatic" && name != "taylor_green_shifted";
+    const bool conserving = name != "dam_break" && name != "hydrostatic" &&
+                            name != "taylor_green_shifted" && name != "taylor_green";
     EXPECT_NE(
         summary.find(conserving ? "\"momentum_conserved\": true" : "\"momentum_conserved\": false"),
         std::string::npos)

@@ -278,8 +278,8 @@ MemoryInputs inputs_of(const std::string& name, const std::vector<std::string>& 
 // From the scene: the lattice's sites, the grid's cells of width h, the frame, the walls
 // laid along the sides (round(L / spacing) each) and the clearance grid (cells of width r0).
 TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
-  // taylor_green at dx = 0.01: 100 x 116 hex sites, h = 0.015, 66 x 66 cells, 512 x 512.
-  const MemoryInputs tg = inputs_of("taylor_green", {"particles.spacing=0.01"});
+  // taylor_green_plain at dx = 0.01: 100 x 116 hex sites, h = 0.015, 66 x 66 cells, 512 x 512.
+  const MemoryInputs tg = inputs_of("taylor_green_plain", {"particles.spacing=0.01"});
   EXPECT_EQ(tg.fluid_particles, 100 * 116);
   EXPECT_EQ(tg.grid_cells, 66 * 66);
   EXPECT_EQ(tg.wall_particles, 0);

@@ -10,7 +10,9 @@ import numpy as np
 from common import (INTEGRATORS, SCENES, VISCOSITY, match_states, nearest_neighbour, num,
                     tg_l1, write_csv)
 
-TG = SCENES / "taylor_green.toml"
+# The studies below vary the assignment's plain method; the default scene (taylor_green.toml:
+# shifting and the Wendland C2 kernel) is measured in docs/validation/kernels_and_diffusion.md.
+TG = SCENES / "taylor_green_plain.toml"
 TG_SHIFTED = SCENES / "taylor_green_shifted.toml"
 WAVE = SCENES / "standing_wave.toml"
 RANDOM = SCENES / "random_flow.toml"

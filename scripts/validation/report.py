@@ -125,7 +125,7 @@ def main():
 
     # ------------------------------------------------------------------ 1. TG
     w("## 1. Inviscid Taylor-Green vortex\n")
-    w("u = -cos 2 pi x sin 2 pi y, v = sin 2 pi x cos 2 pi y, a steady Euler solution (`taylor_green.toml`, its "
+    w("u = -cos 2 pi x sin 2 pi y, v = sin 2 pi x cos 2 pi y, a steady Euler solution (`taylor_green_plain.toml`, the assignment's plain method; its "
       "defaults except the resolution). KE ratio from diagnostics.csv; L1 = mean over particles of | |v_i| - |v_exact(x_i)| | "
       "divided by the mean of |v_exact(x_i)|, from the particle dumps (the dump nearest t, within one step).\n")
     if res:
