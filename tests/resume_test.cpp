@@ -24,7 +24,7 @@ using sph::testing::run_cli;
 // 700 particles, 40 steps (t = 0.06); a checkpoint every 0.025 lands at steps 17 and 34.
 // Rows every 3 steps, dumps and .vtp every 10, small frames every 0.005.
 std::string base_args(const std::string& integrator, const std::string& density) {
-  return sph::testing::scene_path("taylor_green") +
+  return sph::testing::scene_path("taylor_green_plain") +
          " --steps 40 --set particles.spacing=0.04 --set time.integrator=" + integrator +
          " --set fluid.density=" + density +
          " --set output.csv_every=3 --dump-every 10 --vtk-every 10 --set output.fps=200"

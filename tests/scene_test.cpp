@@ -103,8 +103,9 @@ void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.output.video_name, b.output.video_name);
 }
 
-const std::vector<std::string> shipped_scenes{"taylor_green", "shear_layer", "standing_wave",
-                                              "random_flow", "taylor_green_shifted"};
+const std::vector<std::string> shipped_scenes{"taylor_green",         "shear_layer",
+                                              "standing_wave",        "random_flow",
+                                              "taylor_green_shifted", "taylor_green_plain"};
 
 // ---------------------------------------------------------------------------------------------
 // Shipped scenes
@@ -145,9 +146,28 @@ TEST_P(ShippedScene, StartsASimulation) {
 INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, testing::ValuesIn(shipped_scenes),
                          [](const auto& param_info) { return param_info.param; });
 
-// The assignment's case, with the values its comments justify.
-TEST(TaylorGreen, HasTheDocumentedSettings) {
+// The default scene stays the assignment's case (inviscid, periodic, no walls, no gravity,
+// (S-15) at Mach 0.1) and runs the method its comments justify: shifting A = 3 with the
+// Wendland C2 kernel at h/dx = 2 on a hex lattice jittered by 0.05 dx.
+TEST(TaylorGreen, DefaultSceneIsTheAssignmentsCaseWithTheRecommendedMethod) {
   const Scene scene = sph::scene::load_scene(scene_path("taylor_green"));
+  EXPECT_TRUE(scene.sim.domain.periodic_x && scene.sim.domain.periodic_y);
+  EXPECT_FALSE(scene.sim.fluid.has_gravity());
+  EXPECT_FALSE(scene.sim.fluid.viscosity.active());
+  EXPECT_FALSE(scene.walls.left || scene.walls.right || scene.walls.bottom || scene.walls.top);
+  EXPECT_TRUE(scene.walls.segments.empty() && scene.wall_region.empty());
+  EXPECT_EQ(scene.sim.fluid.eos, sph::EquationOfState::isothermal);
+  EXPECT_EQ(scene.sim.fluid.sound_speed, 10.0);  // Mach 0.1 for U = 1
+  EXPECT_EQ(scene.sim.kernel, sph::KernelKind::wendland_c2);
+  EXPECT_EQ(scene.sim.shifting.coefficient, 3.0);
+  EXPECT_EQ(scene.lattice.h_over_dx, 2.0);
+  EXPECT_EQ(scene.lattice.jitter, 0.05);
+  EXPECT_FALSE(scene.sim.fluid.diffusion.active());
+}
+
+// The assignment's plain method, with the values its comments justify.
+TEST(TaylorGreen, HasTheDocumentedSettings) {
+  const Scene scene = sph::scene::load_scene(scene_path("taylor_green_plain"));
   EXPECT_EQ(scene.sim.domain.width, 1.0);
   EXPECT_EQ(scene.sim.domain.height, 1.0);
   EXPECT_EQ(scene.sim.fluid.sound_speed, 10.0);
@@ -180,7 +200,7 @@ TEST(TaylorGreen, ShiftedHasTheDocumentedSettings) {
 }
 
 TEST(TaylorGreen, MakeParticlesLaysTheVortexField) {
-  Scene scene = sph::scene::load_scene(scene_path("taylor_green"),
+  Scene scene = sph::scene::load_scene(scene_path("taylor_green_plain"),
                                        {"particles.lattice=square", "particles.h_over_dx=1.3"});
   scene.sim.smoothing_length = 0.0;
   const sph::Particles particles = sph::scene::make_particles(scene);
@@ -374,7 +394,7 @@ TEST(Overrides, ValuesGetTheSameChecksAsTheFile) {
 // Particle shifting (docs/SCENES.md [shifting]): each bad value is refused at its key, and
 // the combinations the core does not support are refused at shifting.coefficient.
 TEST(Overrides, ShiftingValuesAreChecked) {
-  const auto tg = scene_path("taylor_green");
+  const auto tg = scene_path("taylor_green_plain");
   EXPECT_EQ(load_error(tg, {"shifting.coefficient=-1"}),
             "--set shifting.coefficient=-1: must be >= 0, got -1");
   EXPECT_EQ(load_error(tg, {"shifting.anti_clumping=-0.5"}),
