@@ -164,10 +164,12 @@ void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool di
   Fixture f(state.range(0), threads);
   sph::Particles& p = f.particles;
   const std::size_t n = p.size();
-  std::vector<double> p_over_rho2(n), rate(n), heating(n), gradient(n, 0.01);
+  std::vector<double> p_over_rho2(n), rate(n), heating(n), gradient(n, 0.01), inverse(n);
   const double pb = f.model.eos.background_pressure();
   for (std::size_t i = 0; i < n; ++i)
     p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    inverse[i] = 1.0 / p.density[i];
   const double h = f.model.kernel.smoothing_length();
   for (auto _ : state) {
     sph::sweeps::force_pairs({.grid = &f.grid,
@@ -193,7 +195,8 @@ void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool di
                               .kernel = kernel,
                               .diffusion = diffusion ? 0.1 * h * f.model.sound_speed : 0.0,
                               .density_gradient_x = diffusion ? gradient.data() : nullptr,
-                              .density_gradient_y = diffusion ? gradient.data() : nullptr});
+                              .density_gradient_y = diffusion ? gradient.data() : nullptr,
+                              .inverse_density = diffusion ? inverse.data() : nullptr});
     benchmark::ClobberMemory();
   }
   report(state, n);

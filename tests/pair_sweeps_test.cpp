@@ -56,6 +56,7 @@ struct Extras {
   KernelKind kernel = KernelKind::cubic_spline;
   double diffusion = 0.0;  ///< delta h c; 0 = off
   const std::vector<double>* gradient = nullptr;
+  const std::vector<double>* inverse_density = nullptr;
 };
 ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uniform, int threads,
                      sweeps::Isa isa, const Extras& extras = {}) {
@@ -64,33 +65,35 @@ ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uni
   ForceSums out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
                 std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
   // Monaghan's alpha = 0.5, beta = 1, eta^2 = 0.01 and c = 10 (the scenes' sound speed).
-  sweeps::force_pairs({.grid = &in.grid,
-                       .threads = threads,
-                       .smoothing_length = in.s.params.smoothing_length,
-                       .eta2 = 0.01,
-                       .alpha_c = 0.5 * 10.0,
-                       .beta = 1.0,
-                       .x = p.x.data(),
-                       .y = p.y.data(),
-                       .vx = p.vx.data(),
-                       .vy = p.vy.data(),
-                       .mass = p.mass.data(),
-                       .density = p.density.data(),
-                       .p_over_rho2 = in.p_over_rho2.data(),
-                       .ax = out.ax.data(),
-                       .ay = out.ay.data(),
-                       .density_rate = out.rate.data(),
-                       .heating = out.heat.data(),
-                       .viscosity = viscosity,
-                       .continuity = continuity,
-                       .uniform = uniform,
-                       .kernel = extras.kernel,
-                       .diffusion = extras.diffusion,
-                       .hydrostatic_x = extras.diffusion != 0.0 ? 0.3 : 0.0,
-                       .hydrostatic_y = extras.diffusion != 0.0 ? -1.1 : 0.0,
-                       .density_gradient_x = extras.gradient ? extras.gradient->data() : nullptr,
-                       .density_gradient_y = extras.gradient ? extras.gradient->data() : nullptr},
-                      isa);
+  sweeps::force_pairs(
+      {.grid = &in.grid,
+       .threads = threads,
+       .smoothing_length = in.s.params.smoothing_length,
+       .eta2 = 0.01,
+       .alpha_c = 0.5 * 10.0,
+       .beta = 1.0,
+       .x = p.x.data(),
+       .y = p.y.data(),
+       .vx = p.vx.data(),
+       .vy = p.vy.data(),
+       .mass = p.mass.data(),
+       .density = p.density.data(),
+       .p_over_rho2 = in.p_over_rho2.data(),
+       .ax = out.ax.data(),
+       .ay = out.ay.data(),
+       .density_rate = out.rate.data(),
+       .heating = out.heat.data(),
+       .viscosity = viscosity,
+       .continuity = continuity,
+       .uniform = uniform,
+       .kernel = extras.kernel,
+       .diffusion = extras.diffusion,
+       .hydrostatic_x = extras.diffusion != 0.0 ? 0.3 : 0.0,
+       .hydrostatic_y = extras.diffusion != 0.0 ? -1.1 : 0.0,
+       .density_gradient_x = extras.gradient ? extras.gradient->data() : nullptr,
+       .density_gradient_y = extras.gradient ? extras.gradient->data() : nullptr,
+       .inverse_density = extras.inverse_density ? extras.inverse_density->data() : nullptr},
+      isa);
   return out;
 }
 
@@ -154,9 +157,11 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
   using sweeps::Isa;
   for (const bool equal : {true, false}) {
     const Inputs in(equal);
-    std::vector<double> gradient(in.s.particles.size());
-    for (std::size_t i = 0; i < gradient.size(); ++i)
+    std::vector<double> gradient(in.s.particles.size()), inverse(in.s.particles.size());
+    for (std::size_t i = 0; i < gradient.size(); ++i) {
       gradient[i] = 0.5 * std::sin(2.3 * static_cast<double>(i));
+      inverse[i] = 1.0 / in.s.particles.density[i];
+    }
     for (const KernelKind kernel :
          {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
       for (const int threads : {1, 2}) {
@@ -164,7 +169,8 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
                               density_sums(in, equal, threads, Isa::avx2, kernel)));
         for (const bool viscosity : {false, true}) {
           for (const double diffusion : {0.0, 0.004}) {
-            const Extras extras{kernel, diffusion, diffusion != 0.0 ? &gradient : nullptr};
+            const Extras extras{kernel, diffusion, diffusion != 0.0 ? &gradient : nullptr,
+                                diffusion != 0.0 ? &inverse : nullptr};
             const ForceSums a =
                 force_sums(in, viscosity, true, equal, threads, Isa::baseline, extras);
             const ForceSums b = force_sums(in, viscosity, true, equal, threads, Isa::avx2, extras);

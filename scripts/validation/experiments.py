@@ -164,6 +164,57 @@ def tg_shifting(runner, cfg, outdir):
                "jitter", "t", "ke_ratio", "l1", "energy_drift", "status", "wall_s"])
 
 
+# Kernels and density diffusion (docs/NUMERICS.md "Kernels", "Density diffusion") on the plain
+# scene's vortex, one --set list each, and the default scene's method (shifting with the
+# Wendland C2 kernel). (name, label, scene, sets)
+WENDLAND2 = ["particles.kernel=wendland_c2", "particles.h_over_dx=2"]
+CONTINUITY = ["fluid.density=continuity"]
+METHOD_VARIANTS = [
+    ("plain", "cubic spline h/dx 1.5 (the plain scene)", TG, []),
+    ("c2", "Wendland C2 h/dx 2", TG, WENDLAND2),
+    ("c4", "Wendland C4 h/dx 2.5", TG, ["particles.kernel=wendland_c4", "particles.h_over_dx=2.5"]),
+    ("c2_molteni", "Wendland C2 h/dx 2, continuity, Molteni diffusion 0.1", TG,
+     WENDLAND2 + CONTINUITY + ["fluid.density_diffusion=molteni"]),
+    ("c2_antuono", "Wendland C2 h/dx 2, continuity, Antuono diffusion 0.1", TG,
+     WENDLAND2 + CONTINUITY + ["fluid.density_diffusion=antuono"]),
+    ("default", "shifting A 3 + Wendland C2 h/dx 2, jitter 0.05 (taylor_green.toml)",
+     SCENES / "taylor_green.toml", []),
+]
+
+
+def tg_methods(runner, cfg, outdir):
+    """The kernels and the density diffusion against the plain method and the default scene,
+    at the work-precision chart's first resolution, leapfrog, each scene's cfl, to wp_t_end:
+    KE ratio, L1, total energy drift and wall time (for the work-precision chart)."""
+    n = min(cfg["wp_grid"])
+    t_end = cfg["wp_t_end"]
+    specs = []
+    for name, _, scene, extra in METHOD_VARIANTS:
+        sets = [spacing(n), "output.csv_every=1"] + extra
+        dt, _ = runner.probe_dt(scene, sets)
+        k = max(1, round(cfg["tg_times"][0] / dt))
+        specs.append((name, scene, dict(sets=sets, t_end=t_end, dump_every=k)))
+    runs = runner.run_many("tg_methods", specs)
+    rows = []
+    for name, label, _, _ in METHOD_VARIANTS:
+        r = runs[name]
+        m = tg_metrics(r, [cfg["tg_times"][0], t_end]) if r.status == "completed" else {}
+        ke_first, l1_first, _ = m.get(cfg["tg_times"][0], (float("nan"),) * 3)
+        ke_end, l1_end, _ = m.get(t_end, (float("nan"),) * 3)
+        e0 = r.diag["total_energy"][0]
+        rows.append(dict(variant=name, label=label, n=n, kernel=r.scene["particles"]["kernel"],
+                         h_over_dx=r.scene["particles"]["h_over_dx"], density=r.scene["fluid"]["density"],
+                         diffusion=r.scene["fluid"]["density_diffusion"],
+                         shifting=r.scene["shifting"]["coefficient"], t_first=cfg["tg_times"][0],
+                         ke_ratio_first=ke_first, l1_first=l1_first, t=t_end, ke_ratio=ke_end, l1=l1_end,
+                         energy_drift=(r.diag["total_energy"][-1] - e0) / abs(e0), status=r.status,
+                         wall_s=r.wall))
+    write_csv(outdir / "tg_methods.csv", rows,
+              ["variant", "label", "n", "kernel", "h_over_dx", "density", "diffusion", "shifting",
+               "t_first", "ke_ratio_first", "l1_first", "t", "ke_ratio", "l1", "energy_drift", "status",
+               "wall_s"])
+
+
 # ---------------------------------------------------------------- 2. standing wave
 def wave_period(run):
     """Period from the kinetic energy, which oscillates with half the wave's period:

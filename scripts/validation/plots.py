@@ -202,6 +202,13 @@ def work_precision():
                 ax.loglog([num(x["wall_s"])], [num(x["l1"])], "P", ms=10, color="purple" if int(x["n"]) <= 50 else "indigo",
                           label=f"leapfrog + shifting {x['n']}^2 (taylor_green_shifted.toml)")
                 pts.append((num(x["wall_s"]), num(x["l1"])))
+        if xcol == "wall_s":
+            # The kernels and the density diffusion (tg_methods.csv, leapfrog to t = 1 as here).
+            for x, m in zip([x for x in rows("tg_methods.csv") if x["status"] == "completed"
+                             and np.isfinite(num(x["l1"]))], "XhpH<>8"):
+                ax.loglog([num(x["wall_s"])], [num(x["l1"])], m, ms=9,
+                          label=f"leapfrog, {x['label']} {x['n']}^2")
+                pts.append((num(x["wall_s"]), num(x["l1"])))
         okpy = [x for x in py if x.get("status") == "completed"]
         for x in okpy:
             ax.loglog([num(x[xcol])], [num(x["l1"])], "*", ms=12, label=f"PySPH {x['method']} {x['n']}^2")

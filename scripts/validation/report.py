@@ -269,6 +269,16 @@ def main():
                 [[r["code"], r["method"], f"{r['n']}^2", r["cfl"] or "-", r["status"], f(r["wall_s"]), r["force_evaluations"] or "-",
                   f(r["l1"]), f(r["ke_ratio"], 4), f(r["l1_first"]), f(r["ke_ratio_first"], 4)] for r in wp + py]))
     commands("work_precision", "pysph")
+    meth = rows("tg_methods.csv")
+    if meth:
+        w("Kernels and density diffusion (docs/NUMERICS.md \"Kernels\", \"Density diffusion\"): the plain scene with one "
+          "--set list each, and the default scene's method, leapfrog at each scene's cfl (the chart's marked points; "
+          "energy drift = (E(t) - E(0)) / |E(0)| to the last time, the diffusion's energy counted in dissipated_energy):\n")
+        w(table(["method", "particles", "status", "wall s", "KE t=" + meth[0]["t_first"], "L1 t=" + meth[0]["t_first"],
+                 "KE t=" + meth[0]["t"], "L1 t=" + meth[0]["t"], "energy drift"],
+                [[r["label"], f"{r['n']}^2", r["status"], f(r["wall_s"]), f(r["ke_ratio_first"], 4), f(r["l1_first"]),
+                  f(r["ke_ratio"], 4), f(r["l1"]), f"{100 * num(r['energy_drift']):+.2f} %"] for r in meth]))
+        commands("tg_methods")
     if py:
         if not any(r.get("status") == "completed" for r in py):
             w(f"PySPH not available: {py[0].get('note', py[0].get('status'))}\n")

@@ -64,6 +64,7 @@ def main():
         ("stability", lambda: ex.stability(runner, cfg, data)),
         ("failures", lambda: ex.failures(runner, cfg, data)),
         ("work_precision", lambda: ex.work_precision(runner, cfg, data)),
+        ("tg_methods", lambda: ex.tg_methods(runner, cfg, data)),
         ("pysph", lambda: ex.pysph(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes" else
          write_csv(data / "pysph.csv", [dict(code="pysph", status="not run",
                                              note="--quick (or --no-pysph): PySPH not run")],

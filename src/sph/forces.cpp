@@ -221,6 +221,9 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   double kx = 0.0, ky = 0.0;
   if (diffusion) {
     density_gradient(p, grid);
+    inverse_density_.resize(static_cast<std::size_t>(n));
+    for (std::int64_t k = 0; k < n; ++k)
+      inverse_density_[static_cast<std::size_t>(k)] = 1.0 / p.density[static_cast<std::size_t>(k)];
     if (model_.diffusion.form == DensityDiffusion::fourtakas) {
       const double rho0 = model_.rest_density;
       const double factor = rho0 / model_.eos.sound_speed_squared(rho0);
@@ -270,7 +273,8 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                        .hydrostatic_x = kx,
                        .hydrostatic_y = ky,
                        .density_gradient_x = diffusion ? density_gradient_x_.data() : nullptr,
-                       .density_gradient_y = diffusion ? density_gradient_y_.data() : nullptr});
+                       .density_gradient_y = diffusion ? density_gradient_y_.data() : nullptr,
+                       .inverse_density = diffusion ? inverse_density_.data() : nullptr});
   if (uniform) {
     // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
     const double m = common_mass, m2 = common_mass * common_mass;

@@ -96,6 +96,7 @@ class ForceEvaluator {
   /// The renormalised density gradient <grad rho>^L (Antuono et al. 2010), or zeros for the
   /// other diffusion forms.
   std::vector<double> density_gradient_x_, density_gradient_y_;
+  std::vector<double> inverse_density_;  ///< 1 / rho for the diffusion's pair terms
   void density_gradient(const Particles& particles, const NeighborGrid& grid);
   struct Walls;
   std::shared_ptr<const Walls> walls_;  ///< null: no walls

@@ -66,6 +66,7 @@ struct ForcePairs {
   double hydrostatic_y = 0.0;
   const double* density_gradient_x = nullptr;
   const double* density_gradient_y = nullptr;
+  const double* inverse_density = nullptr;  ///< 1 / rho (diffusion only): no division per pair
 };
 
 /// The instruction sets the sweeps are compiled for.

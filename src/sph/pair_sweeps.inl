@@ -263,6 +263,7 @@ void force_impl(const ForcePairs& in) {
   const double diffusion = in.diffusion;
   const double two_kx = 2.0 * in.hydrostatic_x, two_ky = 2.0 * in.hydrostatic_y;
   const double *gradient_x = in.density_gradient_x, *gradient_y = in.density_gradient_y;
+  const double* inverse_density = in.inverse_density;
   const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // for_each_block()
   const double eta2_h2 = in.eta2 * h * h;
   const double alpha_c = in.alpha_c;
@@ -283,6 +284,7 @@ void force_impl(const ForcePairs& in) {
           [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
           [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
           [[maybe_unused]] const double rhoi = kViscosity || kDiffusion ? density[i] : 0.0;
+          [[maybe_unused]] const double inv_rhoi = kDiffusion ? inverse_density[i] : 0.0;
           [[maybe_unused]] const double gxi = kDiffusion ? gradient_x[i] + two_kx : 0.0;
           [[maybe_unused]] const double gyi = kDiffusion ? gradient_y[i] + two_ky : 0.0;
           std::array<PairSums<Vector>, kParts> vector_sums{};
@@ -324,12 +326,13 @@ void force_impl(const ForcePairs& in) {
                           const T ggy = gyi + load<T>(gradient_y + j);
                           const T psi_grad = -f * (2.0 * (rhoj - rhoi) + (ggx * dx + ggy * dy));
                           const T cs = diffusion * psi_grad;
-                          sums.rate += mj * (v_dot_grad + cs / rhoj);  // (S-3) + D_i
+                          const T inv_rhoj = load<T>(inverse_density + j);
+                          sums.rate += mj * (v_dot_grad + cs * inv_rhoj);  // (S-3) + D_i
                           store(density_rate + j,
-                                load<T>(density_rate + j) + mi * (v_dot_grad - cs / rhoi));
+                                load<T>(density_rate + j) + mi * (v_dot_grad - cs * inv_rhoi));
                           // Minus the internal-energy rate m_i P_i D_i + m_j P_j D_j of the pair.
-                          sums.heat -=
-                              mj * (cs * (pi_over_rho2 / rhoj - load<T>(p_over_rho2 + j) / rhoi));
+                          sums.heat -= mj * (cs * (pi_over_rho2 * inv_rhoj -
+                                                   load<T>(p_over_rho2 + j) * inv_rhoi));
                         }
                       }
                       const T tgx = term * f * dx, tgy = term * f * dy;
