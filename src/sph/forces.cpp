@@ -1,6 +1,7 @@
 #include "forces.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,6 +37,16 @@ double uniform_mass(const double* mass, std::int64_t n, int threads) {
   for (std::int64_t k = 1; k < n; ++k)
     equal = equal && mass[k] == mass[0];
   return equal ? mass[0] : 0.0;
+}
+
+/// Fourtakas et al. (2019): the hydrostatic density difference rho0 g . (r_j - r_i) / c_s^2
+/// of a pair (c_s^2 = dp/drho at rho0) is rho^H_j - rho^H_i = -k . r_ij; k = 0 for the other
+/// diffusion forms.
+std::array<double, 2> hydrostatic_gradient(const ForceModel& model) {
+  if (model.diffusion.form != DensityDiffusion::fourtakas) return {0.0, 0.0};
+  const double rho0 = model.rest_density;
+  const double factor = rho0 / model.eos.sound_speed_squared(rho0);
+  return {factor * model.gravity_x, factor * model.gravity_y};
 }
 
 }  // namespace
@@ -216,20 +227,12 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   const bool diffusion = continuity && model_.diffusion.active();
   const auto n = static_cast<std::int64_t>(grid.cell_start().back());
   if (viscosity || diffusion) heating_.resize(static_cast<std::size_t>(n));
-  // Fourtakas et al. (2019): the hydrostatic density difference rho0 g . (r_j - r_i) / c_s^2
-  // of a pair (c_s^2 = dp/drho at rho0) is rho^H_j - rho^H_i = -k . r_ij.
-  double kx = 0.0, ky = 0.0;
+  const std::array<double, 2> hydrostatic = hydrostatic_gradient(model_);
   if (diffusion) {
     density_gradient(p, grid);
     inverse_density_.resize(static_cast<std::size_t>(n));
-    for (std::int64_t k = 0; k < n; ++k)
-      inverse_density_[static_cast<std::size_t>(k)] = 1.0 / p.density[static_cast<std::size_t>(k)];
-    if (model_.diffusion.form == DensityDiffusion::fourtakas) {
-      const double rho0 = model_.rest_density;
-      const double factor = rho0 / model_.eos.sound_speed_squared(rho0);
-      kx = factor * model_.gravity_x;
-      ky = factor * model_.gravity_y;
-    }
+    for (std::int64_t i = 0; i < n; ++i)
+      inverse_density_[static_cast<std::size_t>(i)] = 1.0 / p.density[static_cast<std::size_t>(i)];
   }
   const double common_mass = common_mass_;  // of the density sweep, like p/rho^2
   const bool uniform = common_mass > 0.0;
@@ -270,8 +273,8 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                                         ? model_.diffusion.delta *
                                               model_.kernel.smoothing_length() * model_.sound_speed
                                         : 0.0,
-                       .hydrostatic_x = kx,
-                       .hydrostatic_y = ky,
+                       .hydrostatic_x = hydrostatic[0],
+                       .hydrostatic_y = hydrostatic[1],
                        .density_gradient_x = diffusion ? density_gradient_x_.data() : nullptr,
                        .density_gradient_y = diffusion ? density_gradient_y_.data() : nullptr,
                        .inverse_density = diffusion ? inverse_density_.data() : nullptr});
