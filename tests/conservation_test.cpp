@@ -86,30 +86,33 @@ struct EnergyCase {
   EquationOfState eos;
   DensityMethod method;
   double background_pressure;
+  double bound;          ///< on the inviscid run's max |E(t) - E(0)| / KE(0)
+  double viscous_bound;  ///< the same with viscosity
 };
 
-// Leapfrog conserves E = KE + U_internal + E_dissipated to within 0.5% of the initial
-// kinetic energy over 400 steps (t = 0.3, Mach ~ 0.1, 40 x 40 particles, cfl 0.25), with
-// and without artificial viscosity. With viscosity the dissipated term is a real share of
-// the budget (> 1% of KE0, at least 5 times the drift), so the closure is what is tested.
-// Measured here: drift 2e-3 (isothermal), 7e-5 (Tait), 9e-4 (Tait, continuity); with the
-// background pressure subtracted (pb = c^2 rho0) the energy includes pb (1/rho - 1/rho0).
+// Leapfrog conserves E = KE + U_internal + E_dissipated over 400 steps (t = 0.3, Mach ~ 0.1,
+// 40 x 40 particles, cfl 0.25), with and without artificial viscosity, to a bound per case
+// of 2-3 times its measured drift (of KE0): inviscid / viscous 1.9e-3 / 1.5e-3
+// (isothermal), 6.5e-5 / 1.3e-4 (isothermal with pb = c^2 rho0, whose energy includes
+// pb (1/rho - 1/rho0)), 6.5e-5 / 1.3e-4 (Tait), 9.1e-4 / 2.4e-4 (Tait, continuity). With
+// viscosity the dissipated term is a real share of the budget (measured 0.45-1.2 of KE0,
+// at least 5 times the drift), so the closure is what is tested.
 // Not covered: continuity density with the isothermal EOS, whose large background
 // pressure c^2 rho0 gives a 18% drift at cfl 0.25 that falls as dt^2 (VALIDATION.md).
 TEST(Conservation, LeapfrogConservesTotalEnergy) {
   for (const EnergyCase c :
-       {EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 0.0},
-        EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 100.0},
-        EnergyCase{EquationOfState::tait, DensityMethod::summation, 0.0},
-        EnergyCase{EquationOfState::tait, DensityMethod::continuity, 0.0}}) {
+       {EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 0.0, 5e-3, 4e-3},
+        EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 100.0, 2e-4, 3e-4},
+        EnergyCase{EquationOfState::tait, DensityMethod::summation, 0.0, 2e-4, 3e-4},
+        EnergyCase{EquationOfState::tait, DensityMethod::continuity, 0.0, 2e-3, 6e-4}}) {
     const std::string label =
         std::string(to_string(c.eos)) + " " + std::string(to_string(c.method));
     const EnergyRun inviscid = energy_run(c.eos, c.method, false, 400, c.background_pressure);
-    EXPECT_LT(inviscid.max_drift, 5e-3) << label;
+    EXPECT_LT(inviscid.max_drift, c.bound) << label;
     EXPECT_EQ(inviscid.dissipated, 0.0);
     const EnergyRun viscous = energy_run(c.eos, c.method, true, 400, c.background_pressure);
-    EXPECT_LT(viscous.max_drift, 5e-3) << label;
-    EXPECT_GT(viscous.dissipated, 1e-2) << label;
+    EXPECT_LT(viscous.max_drift, c.viscous_bound) << label;
+    EXPECT_GT(viscous.dissipated, 0.2) << label;
     EXPECT_LT(viscous.max_drift, 0.2 * viscous.dissipated) << label;
   }
 }

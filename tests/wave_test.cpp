@@ -12,7 +12,7 @@ namespace {
 // u = U sin(2 pi x) in a periodic box 1 x 0.2 (L = 1), U = 0.01 c (Mach 0.01, linear).
 // The mode amplitude A(t) = sum m vx sin(2 pi x) goes as cos(2 pi t / T) with
 // T = L / sqrt(dp/drho). We locate its zero crossings by linear interpolation and take
-// T = 2 (t2 - t1). 100 particles per wavelength; tolerance 2%.
+// T = 2 (t2 - t1). 100 particles per wavelength; tolerances per case (below).
 double measured_period(EquationOfState eos, double gamma, double sound_speed, DensityMethod method,
                        Lattice lattice, double h_over_dx, double background_pressure) {
   testing::State s = testing::lattice_state(
@@ -66,22 +66,26 @@ TEST(StandingWave, PeriodMatchesTheEquationOfStateSoundSpeed) {
     double expected_period;  // L / sqrt(dp/drho)
     Lattice lattice;
     double h_over_dx;
-    double background_pressure = 0.0;
+    double background_pressure;
+    double tolerance;  // on period / expected - 1, 2-4 times the larger measured error
   };
   for (const DensityMethod method : {DensityMethod::summation, DensityMethod::continuity}) {
     for (const Case c :
-         {Case{EquationOfState::isothermal, 1.0, 1.0, 1.0, Lattice::square, 2.0},
-          // (S-15) with gamma = 2: waves travel at c / sqrt(2), not c.
-          Case{EquationOfState::isothermal, 2.0, 1.0, std::sqrt(2.0), Lattice::square, 2.0},
-          // (S-16): dp/drho = c0^2 at rho0.
-          Case{EquationOfState::tait, 7.0, 2.0, 0.5, Lattice::square, 1.2},
+         {// measured (summation, continuity): -5.3e-4, -1.6e-4
+          Case{EquationOfState::isothermal, 1.0, 1.0, 1.0, Lattice::square, 2.0, 0.0, 2e-3},
+          // (S-15) with gamma = 2: waves travel at c / sqrt(2), not c. -9.2e-4, -7.3e-4
+          Case{EquationOfState::isothermal, 2.0, 1.0, std::sqrt(2.0), Lattice::square, 2.0, 0.0,
+               3e-3},
+          // (S-16): dp/drho = c0^2 at rho0. +9.9e-3, +9.8e-3
+          Case{EquationOfState::tait, 7.0, 2.0, 0.5, Lattice::square, 1.2, 0.0, 2e-2},
           // (S-15) with its background pressure c^2 rho0 subtracted in the momentum
           // equation (fluid.background_pressure): accurate at h/dx = 1.3 and 1.5 too.
-          Case{EquationOfState::isothermal, 1.0, 1.0, 1.0, Lattice::square, 1.3, 1.0},
-          Case{EquationOfState::isothermal, 1.0, 1.0, 1.0, Lattice::hex, 1.5, 1.0}}) {
+          // -9.4e-3, -9.6e-3; +1.6e-2, +1.6e-2
+          Case{EquationOfState::isothermal, 1.0, 1.0, 1.0, Lattice::square, 1.3, 1.0, 2e-2},
+          Case{EquationOfState::isothermal, 1.0, 1.0, 1.0, Lattice::hex, 1.5, 1.0, 3e-2}}) {
       const double period = measured_period(c.eos, c.gamma, c.c, method, c.lattice, c.h_over_dx,
                                             c.background_pressure);
-      EXPECT_NEAR(period / c.expected_period, 1.0, 0.02)
+      EXPECT_NEAR(period / c.expected_period, 1.0, c.tolerance)
           << to_string(c.eos) << " gamma " << c.gamma << " " << to_string(method) << " h/dx "
           << c.h_over_dx << " pb " << c.background_pressure;
     }
