@@ -16,6 +16,8 @@
 #include <utility>
 
 #include "cli_helpers.hpp"
+#include "scene/scene.hpp"
+#include "shipped_scenes.hpp"
 
 namespace {
 
@@ -49,8 +51,9 @@ fs::path write_scene(const std::string& name, const std::string& text) {
 // (steps 0..3) in diagnostics.csv, run.json says completed, the first and final dumps exist.
 // The CSV's leading columns are fixed; the wall and gravity potentials follow them.
 TEST(Cli, EveryShippedSceneRunsAFewSteps) {
-  for (const std::string name : {"taylor_green", "shear_layer", "standing_wave", "random_flow",
-                                 "dam_break", "hydrostatic", "taylor_green_shifted"}) {
+  const std::vector<std::string> names = sph_test::shipped_scene_names();
+  ASSERT_FALSE(names.empty()) << sph_test::scenes_folder();
+  for (const std::string& name : names) {
     const fs::path out = fresh_dir(name);
     const Result r = run(scene(name) + " --out " + out.string() +
                          " --steps 3 --no-render --quiet --set output.csv_every=1");
@@ -64,8 +67,12 @@ TEST(Cli, EveryShippedSceneRunsAFewSteps) {
     const std::string summary = read(out / "run.json");
     // Walls and gravity exchange momentum with the fluid, and so does particle shifting's
     // velocity correction: the summary says so.
+    const sph::scene::Scene loaded = sph::scene::load_scene(scene(name));
+    const bool walls = loaded.walls.left || loaded.walls.right || loaded.walls.bottom ||
+                       loaded.walls.top || !loaded.walls.segments.empty() ||
+                       !loaded.wall_region.empty();
     const bool conserving =
-        name != "dam_break" && name != "hydrostatic" && name != "taylor_green_shifted";
+        !walls && !loaded.sim.fluid.has_gravity() && !loaded.sim.shifting.active();
     EXPECT_NE(
         summary.find(conserving ? "\"momentum_conserved\": true" : "\"momentum_conserved\": false"),
         std::string::npos)

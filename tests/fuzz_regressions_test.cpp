@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "scene/scene.hpp"
@@ -20,7 +21,8 @@ namespace fs = std::filesystem;
 
 std::vector<fs::path> inputs_in(const fs::path& dir, const std::string& extension) {
   std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir)) {
+  std::error_code error;  // a missing folder gives no files (and the callers fail)
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
     if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
     if (!extension.empty() && entry.path().extension() != extension) continue;
     files.push_back(entry.path());
@@ -38,8 +40,11 @@ void replay(const fs::path& path) {
       LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), 0);
 }
 
+// The folder holds the inputs of the crashes fixed so far (at least the five toml++ ones):
+// an empty or missing folder is a lost corpus, not a pass.
 TEST(FuzzRegressions, EveryFoundCrashInputRunsClean) {
   const auto files = inputs_in(fs::path(SPH_SOURCE_DIR) / "tests" / "fuzz-regressions", "");
+  ASSERT_GE(files.size(), 5u) << "tests/fuzz-regressions lost its inputs";
   for (const fs::path& file : files)
     replay(file);
   RecordProperty("inputs", static_cast<int>(files.size()));
@@ -47,7 +52,7 @@ TEST(FuzzRegressions, EveryFoundCrashInputRunsClean) {
 
 TEST(FuzzRegressions, SeedScenesRunClean) {
   const auto files = inputs_in(fs::path(SPH_SOURCE_DIR) / "assets" / "scenes", ".toml");
-  EXPECT_FALSE(files.empty());
+  ASSERT_FALSE(files.empty());
   for (const fs::path& file : files)
     replay(file);
 }

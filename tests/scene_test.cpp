@@ -4,10 +4,12 @@
 
 #include "scene/scene.hpp"
 
+#include "shipped_scenes.hpp"
 #include "sph/simulation.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -103,8 +105,17 @@ void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.output.video_name, b.output.video_name);
 }
 
-const std::vector<std::string> shipped_scenes{"taylor_green", "shear_layer", "standing_wave",
-                                              "random_flow", "taylor_green_shifted"};
+const std::vector<std::string> shipped_scenes = sph_test::shipped_scene_names();
+
+// The list the parameterised tests below run on is not empty (a renamed folder would
+// otherwise leave them with nothing to test), and holds the scenes other tests load.
+TEST(ShippedScenes, FolderIsNotEmpty) {
+  ASSERT_FALSE(shipped_scenes.empty()) << sph_test::scenes_folder();
+  for (const char* name : {"taylor_green", "standing_wave", "random_flow", "shear_layer"}) {
+    EXPECT_NE(std::find(shipped_scenes.begin(), shipped_scenes.end(), name), shipped_scenes.end())
+        << name;
+  }
+}
 
 // ---------------------------------------------------------------------------------------------
 // Shipped scenes
@@ -116,9 +127,12 @@ TEST_P(ShippedScene, LoadsWithItsName) {
   EXPECT_EQ(scene.name, GetParam());
   EXPECT_FALSE(scene.description.empty());
   EXPECT_EQ(scene.source, scene_path(GetParam()));
-  // The assignment's fluid: inviscid unless a scene says otherwise.
-  EXPECT_FALSE(scene.sim.fluid.viscosity.active());
-  EXPECT_EQ(scene.sim.fluid.eos, sph::EquationOfState::isothermal);
+  // The assignment's fluid in the periodic box: inviscid and isothermal (the wall scenes,
+  // with a closed axis, choose their own).
+  if (scene.sim.domain.periodic_x && scene.sim.domain.periodic_y) {
+    EXPECT_FALSE(scene.sim.fluid.viscosity.active());
+    EXPECT_EQ(scene.sim.fluid.eos, sph::EquationOfState::isothermal);
+  }
 }
 
 TEST_P(ShippedScene, RoundTripsThroughToToml) {
