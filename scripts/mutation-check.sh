@@ -10,6 +10,7 @@
 #   --quick      only the mutations the list marks "quick" (a few)
 #   --list FILE  another mutation list (default scripts/mutations.txt)
 #   --only NAME  only the named mutation
+# The copy builds with warnings allowed (a mutation may leave a variable unused).
 # Environment: MUTATION_DIR (scratch folder, default $TMPDIR/sph-mutation-$USER; the
 # build inside it is reused by later runs), JOBS (build jobs, default nproc).
 set -euo pipefail
@@ -54,6 +55,9 @@ for number, line in enumerate(open(path), 1):
     if line.startswith("quick "):
         quick_names.add(line.split()[1])
         continue
+    if "\t" in line:
+        errors.append(f"{path}:{number}: a tab (write the text with spaces)")
+        continue
     fields = line.split(" @@ ")
     if len(fields) not in (5, 6):
         errors.append(f"{path}:{number}: expected 5 or 6 fields separated by ' @@ ', got {len(fields)}")
@@ -88,7 +92,7 @@ print("targets\t" + " ".join(targets))
 for m in mutations:
     if (quick and m[0] not in quick_names) or (only and m[0] != only):
         continue
-    print("\t".join(str(f).replace("\\", "\\\\").replace("\t", "\\t") for f in m))
+    print("\t".join(str(f) for f in m))
 EOF
 read -r _ targets < <(head -1 "$scratch/plan.txt")
 
@@ -97,8 +101,6 @@ apply() {
   python3 - "$tree/$1" "$2" "$3" "$4" <<'EOF'
 import sys
 file, original, replacement, occurrence = sys.argv[1:5]
-unescape = lambda s: s.replace("\\t", "\t").replace("\\\\", "\\")
-original, replacement = unescape(original), unescape(replacement)
 text = open(file).read()
 at = -1
 for _ in range(int(occurrence)):
@@ -114,7 +116,7 @@ build_and_test() {  # REGEX LOG: 0 when the tests pass, 1 when one fails, 3 when
 
 echo "mutation-check: scratch copy $tree, build $build"
 cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSPH_BUILD_TESTS=ON \
-  -DSPH_BUILD_BENCH=OFF > "$scratch/configure.log" 2>&1 || {
+  -DSPH_BUILD_BENCH=OFF -DSPH_WERROR=OFF > "$scratch/configure.log" 2>&1 || {
   cat "$scratch/configure.log"; exit 2; }
 
 # The unmutated copy must pass every regex of the plan.
