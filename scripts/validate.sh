@@ -13,6 +13,10 @@
 #   --no-install  do not call scripts/install-deps.sh --validation
 # Environment: BUILD_DIR (default build/) holds src/app/sph-render; it is built (Release)
 # if missing. Full run: ~30 min on 2 cores.
+# Exit 1 (after the report is written) when a run that must complete did not: any run of
+# Taylor-Green, its variants and shifting, and the standing wave (validate.py,
+# MUST_COMPLETE); the stability map, the failure modes and the conservation, time-step and
+# work-precision charts show runs that diverge by design.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build}"
@@ -24,7 +28,7 @@ while [ $# -gt 0 ]; do
     --jobs) JOBS="$2"; shift ;;
     --no-pysph) PYSPH=no ;;
     --no-install) INSTALL=0 ;;
-    -h | --help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "validate.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift

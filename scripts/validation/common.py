@@ -33,6 +33,7 @@ class Runner:
         self.threads = threads
         self.log = log
         self.commands = []  # (experiment, command line) of every run, for the report
+        self.statuses = []  # (experiment, name, status, run folder) of every run
 
     def command(self, scene, out, sets=(), t_end=None, dump_every=None, steps=None):
         return sph_render_command(self.binary, scene, out, sets=sets, steps=steps, t_end=t_end,
@@ -43,7 +44,9 @@ class Runner:
         out.parent.mkdir(parents=True, exist_ok=True)
         cmd = self.command(scene, out, **kw)
         self.commands.append((experiment, display_command(cmd)))
-        return Run(out, run_sph_render(cmd, accept=(0, 3)).returncode)
+        run = Run(out, run_sph_render(cmd, accept=(0, 3)).returncode)
+        self.statuses.append((experiment, name, run.status, out))
+        return run
 
     def run_many(self, experiment, specs):
         """specs: list of (name, scene, kwargs). Returns {name: Run}."""

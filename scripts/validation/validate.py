@@ -37,6 +37,17 @@ QUICK = dict(
     wp_t_end=1.0, wp_grid={25: [0.1, 0.2, 0.4]},
 )
 
+# The experiments none of whose runs may end early: they chart accurate, stable settings
+# (the stability map and the failure modes diverge by design, and so do explicit-Euler runs
+# of the conservation, time-step convergence and work-precision charts). A run here that did
+# not complete makes the whole validation fail (exit 1) after the report is written.
+MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "standing_wave", "probe"}
+
+
+def unexpected_failures(runner):
+    """The runs of MUST_COMPLETE experiments that did not complete."""
+    return [s for s in runner.statuses if s[0] in MUST_COMPLETE and s[2] != "completed"]
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
@@ -101,6 +112,13 @@ def main():
     subprocess.run([sys.executable, str(Path(__file__).parent / "report.py"), str(out),
                     "--hand", str(ROOT / "docs" / "validation")], check=True)
     print(f"[{time.time() - t0:7.1f} s] wrote {out / 'VALIDATION.md'}", flush=True)
+    failed = unexpected_failures(runner)
+    for experiment, name, status, folder in failed:
+        print(f"validate: FAILED: {experiment} run {name} ended {status} ({folder}/run.json)",
+              file=sys.stderr, flush=True)
+    if failed:
+        print(f"validate: {len(failed)} run(s) that must complete did not", file=sys.stderr)
+        sys.exit(1)
 
 
 def git(*args):
