@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core_fixtures.hpp"
 
@@ -73,7 +74,11 @@ EnergyRun energy_run(EquationOfState eos, DensityMethod method, bool viscous, in
   const Diagnostics start = sim.diagnostics();
   EnergyRun run;
   for (int k = 0; k < steps; ++k) {
-    EXPECT_EQ(sim.step(), StepStatus::ok);
+    if (sim.step() != StepStatus::ok) {  // one failure, not one per remaining step
+      ADD_FAILURE() << "diverged: " << sim.divergence_reason();
+      run.max_drift = std::numeric_limits<double>::infinity();
+      return run;
+    }
     const Diagnostics d = sim.diagnostics();
     run.max_drift = std::max(run.max_drift,
                              std::abs(d.total_energy - start.total_energy) / start.kinetic_energy);

@@ -261,13 +261,13 @@ Particles particles_of(const Pair& pair) {
 /// Density, pressure and acceleration of particle `which` of a pair after the first
 /// evaluation (in id order: the simulation sorts by cell).
 struct Evaluated {
-  double density, pressure, ax, ay;
+  double density, pressure, ax, ay, density_rate;
 };
 Evaluated evaluated(const SimulationParams& params, const Pair& pair, std::uint32_t which) {
   const Simulation sim(params, particles_of(pair));
   const Particles& p = sim.particles();
   const std::size_t i = p.id[0] == which ? 0 : 1;
-  return {p.density[i], p.pressure[i], p.ax[i], p.ay[i]};
+  return {p.density[i], p.pressure[i], p.ax[i], p.ay[i], p.density_rate[i]};
 }
 
 double hand_density(const Pair& pair, double h, std::uint32_t i) {
@@ -327,6 +327,24 @@ TEST(Oracle, TaitPressureOfAPairIsTheHandComputedValue) {
     const double expected = p0 * (std::pow(rho / 1.0, 7.0) - 1.0);
     const Evaluated got = evaluated(params, pair, i);
     EXPECT_NEAR(got.pressure, expected, 1e-14 * std::abs(expected)) << "particle " << i;
+  }
+}
+
+// The continuity equation (S-3) of an approaching pair: d rho_i/dt = m_j v_ij . grad_i W_ij
+// by hand, the same for both (v_ji . grad_j W_ji = v_ij . grad_i W_ij), and positive: the
+// pair is compressed. To 1e-14 relative (measured: 1.7e-16, one rounding).
+TEST(Oracle, ContinuityRateOfAnApproachingPairIsTheHandComputedValue) {
+  const Pair pair = pair_at(0.6, -0.4, 0.006);
+  SimulationParams params = pair_params();
+  params.fluid.density = DensityMethod::continuity;
+  const auto grad = hand_gradient(pair, params.smoothing_length);
+  const double v_dot_grad =
+      (pair.vx[0] - pair.vx[1]) * grad[0] + (pair.vy[0] - pair.vy[1]) * grad[1];
+  ASSERT_GT(v_dot_grad, 0.0);
+  for (std::uint32_t i = 0; i < 2; ++i) {
+    const double expected = pair.m[1 - i] * v_dot_grad;
+    EXPECT_NEAR(evaluated(params, pair, i).density_rate, expected, 1e-14 * expected)
+        << "particle " << i;
   }
 }
 

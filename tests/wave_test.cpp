@@ -39,7 +39,10 @@ double measured_period(EquationOfState eos, double gamma, double sound_speed, De
   std::vector<double> crossings;
   double previous = amplitude(), previous_time = 0.0;
   while (crossings.size() < 3 && sim.time() < s.params.time.t_end) {
-    EXPECT_EQ(sim.step(), StepStatus::ok);
+    if (sim.step() != StepStatus::ok) {  // one failure, not one per remaining step
+      ADD_FAILURE() << "diverged: " << sim.divergence_reason();
+      return 0.0;
+    }
     const double now = amplitude();
     if ((previous > 0) != (now > 0)) {
       crossings.push_back(previous_time +
