@@ -33,12 +33,31 @@ jobs=${JOBS:-$(nproc)}
 tree=$scratch/tree
 build=$scratch/build
 
-# The scratch copy: the working tree's tracked and untracked, not ignored, files.
-rm -rf "$tree"
+# The scratch copy: the working tree's tracked and untracked, not ignored, files. A file is
+# rewritten only where its content differs (so it gets a new time stamp and is rebuilt,
+# while the reused build keeps the rest); files no longer in the tree are removed.
 mkdir -p "$tree" "$build"
-(cd "$root" && git ls-files -z -co --exclude-standard |
-  while IFS= read -r -d '' f; do [[ -e $f ]] && printf '%s\0' "$f"; done |
-  tar --null -T - -cf -) | tar -xf - -C "$tree"
+(cd "$root" && git ls-files -z -co --exclude-standard) | python3 -c '
+import os, shutil, sys
+root, tree = sys.argv[1], sys.argv[2]
+wanted = {f for f in sys.stdin.read().split("\0") if f and os.path.isfile(os.path.join(root, f))}
+for f in wanted:
+    src, dst = os.path.join(root, f), os.path.join(tree, f)
+    with open(src, "rb") as a:
+        data = a.read()
+    if os.path.isfile(dst):
+        with open(dst, "rb") as b:
+            if b.read() == data:
+                continue
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    shutil.copyfile(src, dst)
+    shutil.copymode(src, dst)
+for folder, _, files in os.walk(tree):
+    for name in files:
+        path = os.path.join(folder, name)
+        if os.path.relpath(path, tree) not in wanted:
+            os.remove(path)
+' "$root" "$tree"
 
 # Parse and check the whole list before building anything: a text not found is an error.
 python3 - "$list" "$tree" "$quick" "$only" > "$scratch/plan.txt" <<'EOF'
