@@ -1,6 +1,7 @@
 #include "app/frame_output.hpp"
 
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -54,37 +55,171 @@ sph::render::RenderSettings frame_settings(const sph::scene::Scene& scene,
   return settings;
 }
 
+void copy_frame_arrays(const sph::Particles& from, sph::render::Quantity quantity,
+                       sph::Particles& to) {
+  using sph::render::Quantity;
+  to.x = from.x;
+  to.y = from.y;
+  to.mass = from.mass;
+  to.density = from.density;
+  to.kind = from.kind;
+  if (quantity == Quantity::speed) {
+    to.vx = from.vx;
+    to.vy = from.vy;
+  } else {
+    to.vx.clear();
+    to.vy.clear();
+  }
+  if (quantity == Quantity::pressure) {
+    to.pressure = from.pressure;
+  } else {
+    to.pressure.clear();
+  }
+}
+
 FrameOutput::FrameOutput(const sph::scene::Scene& scene, const fs::path& dir,
                          double initial_max_speed)
-    : dir_(dir / "frames") {
-  renderer_ = std::make_unique<sph::render::Renderer>(frame_settings(scene, initial_max_speed));
+    : dir_(dir / "frames"), settings_(frame_settings(scene, initial_max_speed)) {
   schedule_ = std::make_unique<sph::render::FrameSchedule>(scene.output.fps);
   writer_ = std::make_unique<sph::render::FrameWriter>();
+  start(settings_);
   fs::create_directories(dir_);
+}
+
+FrameOutput::~FrameOutput() {
+  {
+    std::lock_guard lock(mutex_);
+    queue_.clear();
+  }
+  stop();
+}
+
+/// The render thread: creates the renderer (and so its GL context) on itself, says whether
+/// it could, then draws the queued jobs until stop() finds the queue empty.
+void FrameOutput::render_loop(const sph::render::RenderSettings& settings) {
+  std::optional<sph::render::Renderer> renderer;
+  try {
+    renderer.emplace(settings);
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    startup_error_ = std::current_exception();
+  }
+  {
+    std::lock_guard lock(mutex_);
+    ready_ = true;
+  }
+  done_.notify_all();
+  if (!renderer) return;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    work_.wait(lock, [this] { return !queue_.empty() || stopping_; });
+    if (queue_.empty()) return;  // stopping, and every job drawn
+    Job job = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    done_.notify_all();
+    render_job(*renderer, job);
+    lock.lock();
+    busy_ = false;
+    spare_.push_back(std::move(job.particles));
+    done_.notify_all();
+  }
+}
+
+/// Draws `job` and hands the image to the writer (called on the render thread, without the
+/// lock); a failure is kept in error_ and drops the jobs still queued.
+void FrameOutput::render_job(sph::render::Renderer& renderer, Job& job) {
+  std::string failure;
+  std::optional<std::pair<double, double>> range;
+  try {
+    job.input.particles = &job.particles;
+    sph::render::Image image = renderer.render(job.input);
+    range = renderer.range();
+    writer_->submit(std::move(image), job.path);
+  } catch (const std::exception& e) {
+    failure = job.path.filename().string() + ": " + e.what();
+  }
+  std::lock_guard lock(mutex_);
+  if (range) range_ = range;
+  if (!failure.empty() && error_.empty()) {
+    error_ = failure;
+    queue_.clear();
+  }
+}
+
+void FrameOutput::start(const sph::render::RenderSettings& settings) {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = ready_ = false;
+    startup_error_ = nullptr;
+    range_.reset();
+    if (settings.has_range) range_ = std::pair{settings.range_min, settings.range_max};
+  }
+  thread_ = std::thread([this, settings] { render_loop(settings); });
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [this] { return ready_; });
+  if (startup_error_) {
+    lock.unlock();
+    thread_.join();
+    std::rethrow_exception(startup_error_);
+  }
+}
+
+/// Draws what is queued, then ends the render thread.
+void FrameOutput::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  work_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void FrameOutput::throw_if_failed() const {
+  std::string failure;
+  {
+    std::lock_guard lock(mutex_);
+    failure = error_;
+  }
+  if (failure.empty()) failure = writer_->error();
+  if (!failure.empty()) throw sph::io::IoError(dir_, failure);
 }
 
 void FrameOutput::maybe_render(const sph::Simulation& sim) {
   if (!schedule_->due(sim.time())) return;
   schedule_->advance_past(sim.time());  // a long step skips frames
-  render(sim);
+  submit(sim);
 }
 
 void FrameOutput::final_frame(const sph::Simulation& sim) {
   if (last_time_ == sim.time()) return;
-  render(sim);
+  submit(sim);
   schedule_->advance();
 }
 
 void FrameOutput::finish() {
+  stop();
+  throw_if_failed();
   try {
     writer_->finish();
   } catch (const std::exception&) {
   }
-  if (!writer_->error().empty()) throw sph::io::IoError(dir_, writer_->error());
+  throw_if_failed();
 }
 
 void FrameOutput::drain() {
-  finish();
+  {
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [this] { return (queue_.empty() && !busy_) || !error_.empty(); });
+  }
+  throw_if_failed();
+  // The render thread is idle: the writer is the simulation's until the next job.
+  try {
+    writer_->finish();
+  } catch (const std::exception&) {
+  }
+  throw_if_failed();
   writer_ = std::make_unique<sph::render::FrameWriter>();
 }
 
@@ -92,39 +227,53 @@ void FrameOutput::save(sph::io::OutputProgress& progress) const {
   progress.frames = frames_;
   progress.frame_schedule = schedule_->next_index();
   progress.last_frame_time = last_time_;
-  const auto range = renderer_->range();
-  progress.has_color_range = range.has_value();
-  if (range) std::tie(progress.color_min, progress.color_max) = *range;
+  std::lock_guard lock(mutex_);
+  progress.has_color_range = range_.has_value();
+  if (range_) std::tie(progress.color_min, progress.color_max) = *range_;
 }
 
 void FrameOutput::restore(const sph::io::OutputProgress& progress) {
   frames_ = progress.frames;
   schedule_->resume_at(progress.frame_schedule);
   last_time_ = progress.last_frame_time;
-  if (progress.has_color_range && !renderer_->settings().has_range) {
+  if (progress.has_color_range && !settings_.has_range) {
     // The range the first frame chose, not one from the state resumed at.
-    sph::render::RenderSettings settings = renderer_->settings();
-    settings.has_range = true;
-    settings.range_min = progress.color_min;
-    settings.range_max = progress.color_max;
-    renderer_ = std::make_unique<sph::render::Renderer>(settings);
+    settings_.has_range = true;
+    settings_.range_min = progress.color_min;
+    settings_.range_max = progress.color_max;
+    stop();
+    start(settings_);
   }
 }
 
-void FrameOutput::render(const sph::Simulation& sim) {
+void FrameOutput::submit(const sph::Simulation& sim) {
+  throw_if_failed();
+  Job job;
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_.empty()) {
+      job.particles = std::move(spare_.back());
+      spare_.pop_back();
+    }
+  }
+  copy_frame_arrays(sim.particles(), settings_.quantity, job.particles);
   const auto& p = sim.params();
-  sph::render::FrameInput input;
-  input.particles = &sim.particles();
-  input.width = p.domain.width;
-  input.height = p.domain.height;
-  input.smoothing_length = p.smoothing_length;
-  input.time = sim.time();
-  input.periodic_x = p.domain.periodic_x;
-  input.periodic_y = p.domain.periodic_y;
+  job.input.width = p.domain.width;
+  job.input.height = p.domain.height;
+  job.input.smoothing_length = p.smoothing_length;
+  job.input.time = sim.time();
+  job.input.periodic_x = p.domain.periodic_x;
+  job.input.periodic_y = p.domain.periodic_y;
   char name[64];
   std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(frames_));
-  writer_->submit(renderer_->render(input), dir_ / name);
-  if (!writer_->error().empty()) throw sph::io::IoError(dir_, writer_->error());
+  job.path = dir_ / name;
+  {
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [this] { return queue_.size() < kFrameQueueDepth || !error_.empty(); });
+    if (error_.empty()) queue_.push_back(std::move(job));
+  }
+  throw_if_failed();
+  work_.notify_one();
   ++frames_;
   last_time_ = sim.time();
 }
