@@ -1,25 +1,33 @@
 #!/usr/bin/env bash
 # Assembles a run's frames into an H.264 video with FFmpeg.
 #
-# Usage: scripts/make-video.sh DIR [OUT.mp4] [--fps N] [--force]
+# Usage: scripts/make-video.sh DIR [OUT.mp4] [--fps N | --playback S] [--force]
 #   DIR        a run folder holding frames/frame_%06d.png (as sph-render writes them)
 #   OUT.mp4    the video to write (default DIR/video.mp4); an existing file is refused
 #              unless --force is given
-#   --fps N    video frames per second. Default: the frames' own rate, the key "fps" of
-#              DIR/run.json (frames per unit of simulated time), else 30, so that one second
-#              of video shows one unit of simulated time.
+#   --playback S  seconds of video per unit of simulated time: the video plays at
+#              fps / S frames a second, fps being the frames' own rate (the key "fps" of
+#              DIR/run.json, frames per unit of simulated time, else 30). Default: the
+#              run's output.playback (in run.json's scene), else max(1, 3 / t_end), so a
+#              video lasts max(t_end, 3) s.
+#   --fps N    video frames per second, instead of fps / S.
+#   --print-fps  print the video frame rate these options give for DIR, and make nothing
+#              (scripts/compare-video.sh asks this way).
 # Exit codes: 0 made the video; 1 bad usage or input, or FFmpeg failed; 127 no ffmpeg.
 set -euo pipefail
 
 die() { echo "make-video: $*" >&2; exit 1; }
 usage() { sed -n '2,/^[^#]/{/^#/s/^# \{0,1\}//p;}' "$0"; }
 
-dir="" out="" fps="" force=0
+dir="" out="" fps="" playback="" force=0 print_fps=0
 while [ $# -gt 0 ]; do
   case "$1" in
+    --playback) [ $# -ge 2 ] || die "--playback needs a value"; playback="$2"; shift 2 ;;
+    --playback=*) playback="${1#--playback=}"; shift ;;
     --fps) [ $# -ge 2 ] || die "--fps needs a value"; fps="$2"; shift 2 ;;
     --fps=*) fps="${1#--fps=}"; shift ;;
     --force) force=1; shift ;;
+    --print-fps) print_fps=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) usage >&2; die "unknown option $1" ;;
     *) if [ -z "$dir" ]; then dir="$1"; elif [ -z "$out" ]; then out="$1"; else die "too many arguments"; fi
@@ -45,31 +53,46 @@ if [ $((last - first + 1)) -ne "$count" ]; then
   die "frames $first..$last have gaps ($count files); FFmpeg would stop at the first gap"
 fi
 
-# The frames' rate in simulated time, from run.json.
-run_fps=""
-if [ -f "$dir/run.json" ]; then
-  if command -v python3 >/dev/null 2>&1; then
-    run_fps=$(python3 - "$dir/run.json" <<'PY' 2>/dev/null || true
+# The frames' rate in simulated time and the run's playback, from run.json: "FPS PLAYBACK"
+# (either may be empty).
+run_fps="" run_playback=""
+if [ -f "$dir/run.json" ] && command -v python3 >/dev/null 2>&1; then
+  rates=$(python3 - "$dir/run.json" <<'PY' 2>/dev/null || true
 import json, sys
-def find(node):
-    if isinstance(node, dict):
-        if isinstance(node.get("fps"), (int, float)):
-            return node["fps"]
-        for value in node.values():
-            found = find(value)
-            if found is not None:
-                return found
-    return None
-value = find(json.load(open(sys.argv[1])))
-print(value if value is not None else "")
+try:
+    import tomllib
+except ImportError:
+    tomllib = None
+run = json.load(open(sys.argv[1]))
+fps = run.get("fps") if isinstance(run.get("fps"), (int, float)) and run["fps"] > 0 else None
+playback = None
+if tomllib is not None and isinstance(run.get("scene_toml"), str):
+    try:
+        playback = tomllib.loads(run["scene_toml"]).get("output", {}).get("playback")
+    except Exception:
+        playback = None
+t_end = run.get("t_end")
+if not isinstance(playback, (int, float)) and isinstance(t_end, (int, float)) and t_end > 0:
+    playback = max(1.0, 3.0 / t_end)
+print(fps if fps is not None else "-", playback if playback is not None else "-")
 PY
 )
-  else
-    run_fps=$(sed -n 's/.*"fps"[[:space:]]*:[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/run.json" | head -n 1)
-  fi
+  read -r run_fps run_playback <<< "$rates" || true
+elif [ -f "$dir/run.json" ]; then
+  run_fps=$(sed -n 's/^  "fps"[[:space:]]*:[[:space:]]*\([0-9.eE+-]*\).*/\1/p' "$dir/run.json" | head -n 1)
 fi
-if [ -z "$fps" ]; then fps="${run_fps:-30}"; fi
+[ "$run_fps" = "-" ] && run_fps=""
+[ "$run_playback" = "-" ] && run_playback=""
+if [ -n "$fps" ] && [ -n "$playback" ]; then die "give --fps or --playback, not both"; fi
+if [ -n "$playback" ]; then
+  awk -v p="$playback" 'BEGIN { exit !(p + 0 > 0) }' || die "bad playback '$playback'"
+fi
+if [ -z "$fps" ]; then
+  [ -n "$playback" ] || playback="${run_playback:-1}"
+  fps=$(awk -v r="${run_fps:-30}" -v p="$playback" 'BEGIN { printf "%.9g", r / p }')
+fi
 awk -v f="$fps" 'BEGIN { exit !(f + 0 > 0) }' || die "bad frame rate '$fps'"
+if [ "$print_fps" -eq 1 ]; then echo "$fps"; exit 0; fi
 
 [ -n "$out" ] || out="$dir/video.mp4"
 if [ -e "$out" ] && [ "$force" -ne 1 ]; then

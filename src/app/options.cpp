@@ -102,6 +102,10 @@ void declare_options(Table& t) {
        "encode the frames to DIR/NAME.mp4 at the end (output.video; needs\n"
        "ffmpeg on PATH, checked before the run starts)",
        true);
+  value(t, "--playback", "S",
+        "seconds of video per unit of simulated time (output.playback;\n"
+        "default max(1, 3 / t_end), so a video lasts at least 3 s)",
+        true);
   flag(t, "--no-plot", "do not write diagnostics.png", false);
   flag(t, "-q,--quiet", "no progress line and no summary (nor the helpers' output)", false);
   value(t, "--checkpoint-every", "T",
@@ -176,6 +180,8 @@ void apply(Options& o, const std::string& name, const std::string& text) {
     o.overrides.push_back("output.mode=" + text);
   } else if (name == "--video") {
     o.overrides.push_back("output.video=true");
+  } else if (name == "--playback") {
+    o.overrides.push_back("output.playback=" + text);
   } else if (name == "--no-plot") {
     o.plot = false;
   } else if (name == "--quiet") {

@@ -446,8 +446,11 @@ int Run::encode_video() {
   if (before == 0) {
     const auto script = find_script("make-video.sh");
     if (!script) throw sph::io::IoError(options_.out, "scripts/make-video.sh not found");
+    char playback[32];
+    std::snprintf(playback, sizeof playback, "%.17g", scene_.output.playback);
     result = run_helper(*script,
-                        {options_.out.string(), (options_.out / scene_.output.video_name).string()},
+                        {options_.out.string(), (options_.out / scene_.output.video_name).string(),
+                         "--playback", playback},
                         options_.quiet);
   }
   const int signal_number = before != 0 ? before : result.signal;

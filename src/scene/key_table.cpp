@@ -626,6 +626,11 @@ std::vector<Key> output_keys() {
           "output.dump_every", [](auto& s) -> auto& { return s.output.dump_every; }, 0, INT_MAX,
           false, ">= 0", "steps", "steps between particle CSV dumps; 0 = first and final only"),
       fps_key(),
+      derived_number(
+          "output.playback", [](auto& s) -> auto& { return s.output.playback; }, "", "s/time",
+          "seconds of video per unit of simulated time (the video plays at fps / playback)",
+          "max(1, 3 / t_end)", "time.t_end",
+          [](const Scene& s, const Layout&) { return std::max(1.0, 3.0 / s.sim.time.t_end); }),
       word(
           "output.color", [](auto& s) -> auto& { return s.output.color; }, color_names,
           "quantity mapped to colour"),

@@ -25,6 +25,10 @@ struct OutputParams {
   int csv_every = 1;   ///< steps between rows of diagnostics.csv (>= 1) [steps]
   int dump_every = 0;  ///< steps between particle CSV dumps; 0 = first and final state only
   double fps = 30.0;   ///< frames per unit of simulated time, (0, 1e4] [1/time]
+  /// Seconds of video per unit of simulated time (> 0) [s/time]: the video plays at
+  /// fps / playback frames a second. The loader's default, max(1, 3 / t_end), makes every
+  /// video last max(t_end, 3) s.
+  double playback = 1.0;
   std::string color = "density";  ///< coloured quantity: density | speed | pressure
   std::string mode = "field";     ///< field (kernel-interpolated image) | particles (splats)
   int width = 512;                ///< frame width, even, 64 .. 8192 [pixels]
