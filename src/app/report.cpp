@@ -8,26 +8,47 @@
 namespace sph::app {
 
 Progress::Progress(bool enabled, double t_end, std::optional<long long> max_steps)
-    : enabled_(enabled && isatty(STDERR_FILENO)), t_end_(t_end), max_steps_(max_steps) {}
+    : Progress(enabled, t_end, max_steps, stderr, isatty(STDERR_FILENO) != 0) {}
+
+Progress::Progress(bool enabled, double t_end, std::optional<long long> max_steps, std::FILE* out,
+                   bool terminal)
+    : enabled_(enabled),
+      t_end_(t_end),
+      max_steps_(max_steps),
+      out_(out),
+      terminal_(terminal),
+      last_(terminal ? -1.0 : 0.0) {}
 
 void Progress::update(const sph::Simulation& sim, double elapsed, std::size_t particles) {
-  if (!enabled_ || elapsed - last_ < 0.5) return;
+  update(static_cast<long long>(sim.step_count()), sim.time(), elapsed, particles);
+}
+
+void Progress::update(long long step, double time, double elapsed, std::size_t particles) {
+  if (!enabled_ || elapsed - last_ < (terminal_ ? 0.5 : batch_interval)) return;
   last_ = elapsed;
-  double fraction = sim.time() / t_end_;
+  double fraction = time / t_end_;
   if (max_steps_ && *max_steps_ > 0) {
-    fraction = std::max(fraction, static_cast<double>(sim.step_count()) / *max_steps_);
+    fraction = std::max(fraction, static_cast<double>(step) / static_cast<double>(*max_steps_));
   }
   const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-  std::fprintf(stderr,
-               "\rstep %lld  t = %.4f / %.4f  %5.1f%%  ETA %02d:%02d  %.2f M particle-steps/s ",
-               static_cast<long long>(sim.step_count()), sim.time(), t_end_, 100.0 * fraction,
-               static_cast<int>(eta) / 60, static_cast<int>(eta) % 60,
-               static_cast<double>(particles) * sim.step_count() / std::max(elapsed, 1e-9) / 1e6);
+  const int eta_s = static_cast<int>(eta);
+  if (!terminal_) {
+    const int wall_s = static_cast<int>(elapsed);
+    std::fprintf(
+        out_, "sph-render: step %lld  t = %.4f / %.4f  %5.1f%%  ETA %02d:%02d  elapsed %02d:%02d\n",
+        step, time, t_end_, 100.0 * fraction, eta_s / 60, eta_s % 60, wall_s / 60, wall_s % 60);
+    std::fflush(out_);
+    return;
+  }
+  std::fprintf(
+      out_, "\rstep %lld  t = %.4f / %.4f  %5.1f%%  ETA %02d:%02d  %.2f M particle-steps/s ", step,
+      time, t_end_, 100.0 * fraction, eta_s / 60, eta_s % 60,
+      static_cast<double>(particles) * static_cast<double>(step) / std::max(elapsed, 1e-9) / 1e6);
   dirty_ = true;
 }
 
 void Progress::done() {
-  if (dirty_) std::fprintf(stderr, "\n");
+  if (dirty_) std::fprintf(out_, "\n");
   dirty_ = false;
 }
 
