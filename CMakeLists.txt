@@ -3,7 +3,7 @@ project(sph2d VERSION 0.1.0 LANGUAGES CXX)
 
 option(SPH_OPENMP "Parallel pair loops with OpenMP" ON)
 option(SPH_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SPH_BUILD_RENDER "Build the OSMesa renderer (needs libosmesa6-dev)" ON)
+option(SPH_BUILD_RENDER "Build the headless renderer (OSMesa or EGL: see SPH_GL in src/render)" ON)
 option(SPH_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 option(SPH_AVX2 "Also compile the pair sweeps for AVX2 (x86-64), used where the CPU has it" ON)
 option(SPH_NATIVE "Compile for this CPU (-march=native); never the only build" OFF)

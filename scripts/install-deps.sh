@@ -23,8 +23,10 @@ PACKAGES=(
   # SPH core, scenes and tests
   libtomlplusplus-dev libmuparser-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  # headless rendering
-  libosmesa6-dev libglm-dev libpng-dev libfreetype-dev fonts-dejavu-core
+  # headless rendering: the OSMesa context, and the EGL one (SPH_GL=egl; the only one
+  # where Mesa >= 25.1 has no OSMesa): EGL, glvnd's libOpenGL and the GL headers
+  libosmesa6-dev libegl-dev libegl-mesa0 libopengl-dev libgl-dev
+  libglm-dev libpng-dev libfreetype-dev fonts-dejavu-core
   # video and plots
   ffmpeg python3 python3-matplotlib python3-numpy
 )

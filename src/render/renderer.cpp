@@ -134,9 +134,7 @@ std::filesystem::path Renderer::find_shader_dir(const RenderSettings& settings) 
 struct Renderer::Impl {
   RenderSettings settings;
   const Colormap* colormap = nullptr;
-  std::vector<unsigned char> default_buffer;  // OSMesa needs one; drawing goes to FBOs
-  detail::OwnedContext owned;
-  OSMesaContext context = nullptr;
+  detail::OwnedContext context;  // drawing goes to FBOs
   GLuint splat_program = 0, resolve_program = 0, disc_program = 0;
   GLuint vao = 0, point_vao = 0, empty_vao = 0, corner_vbo = 0, instance_vbo = 0;
   GLuint colormap_texture = 0;
@@ -190,8 +188,7 @@ Renderer::Impl::Impl(const RenderSettings& s) : settings(s) {
     text = std::make_unique<detail::TextRasterizer>(
         s.font.empty() ? detail::default_font_path() : s.font, font_px);
   }
-  context = owned.context = detail::create_core_context();
-  default_buffer.assign(16 * 16 * 4, 0);
+  context.create();
   make_current();
   const auto dir = Renderer::find_shader_dir(settings);
   splat_program = detail::link_program(dir, "splat.vert", {"splat.frag"});
@@ -244,9 +241,9 @@ void Renderer::Impl::create_gl_objects() {
 }
 
 Renderer::Impl::~Impl() {
-  if (!context) return;
+  if (!context.valid()) return;
   // Not make_current(): a destructor must not throw; if this fails, GL frees with the context.
-  OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, 16, 16);
+  (void)context.make_current();
   const GLuint textures[] = {colormap_texture, accum_texture, colour_texture};
   glDeleteTextures(3, textures);
   const GLuint fbos[] = {accum_fbo, colour_fbo};
@@ -258,12 +255,13 @@ Renderer::Impl::~Impl() {
   glDeleteProgram(splat_program);
   glDeleteProgram(resolve_program);
   glDeleteProgram(disc_program);
-  // `owned` destroys the context after this.
+  // `context` is destroyed after this.
 }
 
 void Renderer::Impl::make_current() {
-  if (!OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, 16, 16)) {
-    throw std::runtime_error("OSMesaMakeCurrent failed");
+  if (!context.make_current()) {
+    throw std::runtime_error(std::string("cannot make the ") + detail::gl_backend() +
+                             " context current");
   }
 }
 
