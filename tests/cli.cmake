@@ -17,4 +17,10 @@ if(SPH_BUILD_RENDER)
                    $<TARGET_FILE:sph-render> ${CMAKE_CURRENT_BINARY_DIR}/video_length_out)
   set_tests_properties(video_length PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                                                ENVIRONMENT "${SPH_TEST_ENVIRONMENT}")
+  # scripts/compare-video.sh: runs side by side with their labels.
+  add_test(NAME compare_video
+           COMMAND ${SPH_BASH} ${PROJECT_SOURCE_DIR}/tests/compare_video_test.sh
+                   $<TARGET_FILE:sph-render> ${CMAKE_CURRENT_BINARY_DIR}/compare_video_out)
+  set_tests_properties(compare_video PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                                                ENVIRONMENT "${SPH_TEST_ENVIRONMENT}")
 endif()
