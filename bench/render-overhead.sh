@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The renderer's cost in a real run: with the default cadence the renderer must not
-# more than double the run time of the default scene compared with --no-render. Runs the default scene (assets/scenes/taylor_green.toml, 512 x 512 field
+# The renderer's cost in a real run: with the default cadence, frames (drawn on their own
+# render thread, encoded on the writer's) should add at most 20 % to the run time of the
+# default scene compared with --no-render. Runs the default scene (assets/scenes/taylor_green.toml, 512 x 512 field
 # frames at output.fps = 30 per unit of simulated time) with and without frames and prints
 # both wall times -- the whole process (start-up, renderer set-up and the last PNG writes
 # included) and run.json's wall_seconds (the time-step loop) -- and their ratios. Each run
@@ -12,16 +13,19 @@
 #              0.5 gives a quicker, less favourable figure: the early steps are cheaper)
 #   --repeat N runs of each kind (default 3)
 #   --threads N  sph-render --threads (default: sph-render's, all cores)
-# Prints a table and "ratio ... limit 2: PASS|FAIL"; exit 0 on PASS, 1 on FAIL or error.
+#   --limit R  the ratio to pass (default 1.2)
+# Prints a table and "ratio ... limit R: PASS|FAIL"; exit 0 on PASS, 1 on FAIL or error.
+# On a machine shared with other work the figure is noisy: the fastest of N runs is kept.
 set -euo pipefail
 
 root="$(cd "$(dirname "$0")/.." && pwd)"
-build="$root/build" t_end=() repeat=3 threads=()
+build="$root/build" t_end=() repeat=3 threads=() limit=1.2
 while [ $# -gt 0 ]; do
   case "$1" in
     --t-end) t_end=(--t-end "$2"); shift 2 ;;
     --repeat) repeat="$2"; shift 2 ;;
     --threads) threads=(--threads "$2"); shift 2 ;;
+    --limit) limit="$2"; shift 2 ;;
     -h|--help) sed -n '2,/^[^#]/{/^#/s/^# \{0,1\}//p;}' "$0"; exit 0 ;;
     -*) echo "render-overhead: unknown option $1" >&2; exit 1 ;;
     *) build="$1"; shift ;;
@@ -63,11 +67,11 @@ for run in $(seq 1 "$repeat"); do
 done
 
 echo "render-overhead: $scene, t = $(printf %g "$time"), $steps steps, $frames frames (512 x 512), fastest of $repeat"
-awk -v pn="$best_process_none" -v pf="$best_process_frames" -v ln="$best_loop_none" -v lf="$best_loop_frames" 'BEGIN {
+awk -v limit="$limit" -v pn="$best_process_none" -v pf="$best_process_frames" -v ln="$best_loop_none" -v lf="$best_loop_frames" 'BEGIN {
   printf "%-22s %12s %12s %8s\n", "wall time [s]", "--no-render", "frames", "ratio"
   printf "%-22s %12.3f %12.3f %8.3f\n", "process (date)", pn, pf, pf / pn
   printf "%-22s %12.3f %12.3f %8.3f\n", "loop (run.json)", ln, lf, lf / ln
   ratio = pf / pn
-  printf "ratio %.3f (whole process), limit 2: %s\n", ratio, ratio <= 2 ? "PASS" : "FAIL"
-  exit ratio <= 2 ? 0 : 1
+  printf "ratio %.3f (whole process), limit %g: %s\n", ratio, limit, ratio <= limit ? "PASS" : "FAIL"
+  exit ratio <= limit ? 0 : 1
 }'

@@ -1,8 +1,10 @@
-// Renderer throughput: frames per second of the field renderer (and of PNG encoding) at
-// 1024 x 1024 on square lattices of 40k and 160k particles (h = 1.3 dx, a density wave so the
-// colour map and the PNG filters see a varying field). llvmpipe runs on the CPU: the figures
-// depend on the core count (LP_NUM_THREADS caps it) and are printed with the GL renderer.
+// Renderer throughput: milliseconds per frame of the field and particle renderers against
+// the particle count (square lattices of 2.9k to 160k particles, h = 1.3 dx, a density wave
+// so the colour map and the PNG filters see a varying field) and the frame size (256^2 to
+// 1024^2), and of PNG encoding. llvmpipe runs on the CPU: the figures depend on the core
+// count (LP_NUM_THREADS caps it) and are printed with the GL renderer.
 //   render_bench --benchmark_out=render_bench.csv --benchmark_out_format=csv
+// Columns: ms_per_frame, particles, pixels (the frame's side), fps.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,8 +25,6 @@ using sph::render::Image;
 using sph::render::Mode;
 using sph::render::Renderer;
 using sph::render::RenderSettings;
-
-constexpr int frame_size = 1024;
 
 const sph::render::testing::Lattice& lattice(int particles) {
   static std::map<int, sph::render::testing::Lattice> cache;
@@ -51,10 +51,10 @@ FrameInput input_of(const sph::render::testing::Lattice& l) {
   return f;
 }
 
-RenderSettings settings(Mode mode) {
+RenderSettings settings(Mode mode, const benchmark::State& state) {
   RenderSettings s;
-  s.width = frame_size;
-  s.height = frame_size;
+  s.width = static_cast<int>(state.range(1));
+  s.height = s.width;
   s.mode = mode;
   return s;
 }
@@ -62,13 +62,18 @@ RenderSettings settings(Mode mode) {
 void report(benchmark::State& state, const Renderer& renderer) {
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["ms_per_frame"] =
+      // An inverted rate: seconds per (iterations / 1000), i.e. milliseconds per frame.
+      benchmark::Counter(static_cast<double>(state.iterations()) / 1e3,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["particles"] = static_cast<double>(state.range(0));
+  state.counters["pixels"] = static_cast<double>(state.range(1));
   state.SetLabel(renderer.gl_renderer());
 }
 
 void BM_RenderField(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
-  Renderer renderer(settings(Mode::field));
+  Renderer renderer(settings(Mode::field, state));
   for (auto _ : state)
     benchmark::DoNotOptimize(renderer.render(input_of(l)));
   report(state, renderer);
@@ -76,7 +81,7 @@ void BM_RenderField(benchmark::State& state) {
 
 void BM_RenderParticles(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
-  Renderer renderer(settings(Mode::particles));
+  Renderer renderer(settings(Mode::particles, state));
   for (auto _ : state)
     benchmark::DoNotOptimize(renderer.render(input_of(l)));
   report(state, renderer);
@@ -85,7 +90,7 @@ void BM_RenderParticles(benchmark::State& state) {
 // What sph-render pays per frame when it encodes on its own thread: render, then write_png.
 void BM_RenderFieldAndPng(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
-  Renderer renderer(settings(Mode::field));
+  Renderer renderer(settings(Mode::field, state));
   const auto path = std::filesystem::temp_directory_path() / "sph-render-bench.png";
   for (auto _ : state)
     sph::render::write_png(path, renderer.render(input_of(l)));
@@ -95,7 +100,7 @@ void BM_RenderFieldAndPng(benchmark::State& state) {
 
 void BM_PngOnly(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
-  Renderer renderer(settings(Mode::field));
+  Renderer renderer(settings(Mode::field, state));
   const Image image = renderer.render(input_of(l));
   const auto path = std::filesystem::temp_directory_path() / "sph-render-bench-png.png";
   for (auto _ : state)
@@ -107,18 +112,27 @@ void BM_PngOnly(benchmark::State& state) {
   state.SetLabel(std::to_string(bytes / 1024) + " KiB per frame");
 }
 
-BENCHMARK(BM_RenderField)->Arg(40000)->Arg(160000)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RenderParticles)
-    ->Arg(40000)
-    ->Arg(160000)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+/// Particle counts (about the default scene's 2.9k up to 160k) by frame sizes.
+void sizes(benchmark::internal::Benchmark* b) {
+  for (int particles : {2900, 10000, 40000, 160000}) {
+    for (int pixels : {256, 512, 1024})
+      b->Args({particles, pixels});
+  }
+}
+
+BENCHMARK(BM_RenderField)->Apply(sizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderParticles)->Apply(sizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderFieldAndPng)
-    ->Arg(40000)
-    ->Arg(160000)
+    ->Args({2900, 512})
+    ->Args({40000, 1024})
+    ->Args({160000, 1024})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_PngOnly)->Arg(40000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PngOnly)
+    ->Args({40000, 512})
+    ->Args({40000, 1024})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
