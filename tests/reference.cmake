@@ -42,6 +42,20 @@ foreach(name IN LISTS sph_reference_names)
                                                    ENVIRONMENT ${SPH_TEST_ENVIRONMENT})
 endforeach()
 
+# reference_egl.NAME: the same frames drawn by sph-render-egl (the EGL context), where the
+# build has that twin of the OSMesa default, compared with the same references and tolerance.
+if(TARGET sph-render-egl)
+  foreach(name IN LISTS sph_reference_names)
+    add_test(NAME reference_egl.${name}
+             COMMAND ${SPH_BASH} ${PROJECT_SOURCE_DIR}/tests/reference_frame_test.sh
+                     $<TARGET_FILE:sph-render-egl> $<TARGET_FILE:sph-imgdiff>
+                     ${SPH_REFERENCE_METRIC} ${SPH_REFERENCE_TOLERANCE} ${name}
+                     ${SPH_REFERENCE_WORK_DIR}_egl)
+    set_tests_properties(reference_egl.${name} PROPERTIES LABELS "reference;egl" TIMEOUT 300
+                                                         ENVIRONMENT ${SPH_TEST_ENVIRONMENT})
+  endforeach()
+endif()
+
 # As sph_add_test, with the label "reference" so that ctest -L reference runs every test here.
 add_executable(reference_diff_test reference_diff_test.cpp)
 target_link_libraries(reference_diff_test PRIVATE sph::render GTest::gtest GTest::gtest_main

@@ -23,6 +23,12 @@ endif()
 if(sph_gl_backend STREQUAL "osmesa")
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   set(sph_gl_libraries PkgConfig::OSMESA)
+  # Where EGL is there too, a twin renderer with the EGL context (only gl_program.cpp
+  # differs), for sph-render-egl and the tests that compare its frames with OSMesa's.
+  find_package(OpenGL COMPONENTS OpenGL EGL)
+  if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND)
+    set(sph_gl_twin ON)
+  endif()
 else()
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
   set(sph_gl_libraries OpenGL::OpenGL OpenGL::EGL)
@@ -33,32 +39,47 @@ find_package(Freetype REQUIRED)
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(sph_render
+# Everything but the GL context, shared by the renderer and its EGL twin.
+add_library(sph_render_common OBJECT
   color_range.cpp
   colorbar_layout.cpp
   colormap.cpp
   colormap_data.cpp
   frame_schedule.cpp
   frame_writer.cpp
-  gl_program.cpp
   image_diff.cpp
   png_io.cpp
   renderer.cpp
   text.cpp
 )
-add_library(sph::render ALIAS sph_render)
-target_include_directories(sph_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(sph_render
+target_include_directories(sph_render_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(sph_render_common
   PUBLIC sph::core Threads::Threads
-  PRIVATE ${sph_gl_libraries} PNG::PNG Freetype::Freetype glm::glm sph_warnings)
-if(sph_gl_backend STREQUAL "egl")
-  target_compile_definitions(sph_render PRIVATE SPH_GL_EGL=1)
+  PRIVATE PNG::PNG Freetype::Freetype glm::glm sph_warnings)
+# Last resort of the shader search (after $SPH_SHADER_DIR and <exe>/../share/sph2d/shaders).
+target_compile_definitions(sph_render_common PRIVATE
+  SPH_RENDER_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+
+# sph_render_library(NAME BACKEND GL_LIBRARIES...): the renderer with BACKEND's context.
+function(sph_render_library name backend)
+  add_library(${name} gl_program.cpp $<TARGET_OBJECTS:sph_render_common>)
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name}
+    PUBLIC sph::core Threads::Threads
+    PRIVATE ${ARGN} PNG::PNG Freetype::Freetype glm::glm sph_warnings)
+  if(backend STREQUAL "egl")
+    target_compile_definitions(${name} PRIVATE SPH_GL_EGL=1)
+  endif()
+endfunction()
+
+sph_render_library(sph_render ${sph_gl_backend} ${sph_gl_libraries})
+add_library(sph::render ALIAS sph_render)
+if(sph_gl_twin)
+  sph_render_library(sph_render_egl egl OpenGL::OpenGL OpenGL::EGL)
 endif()
 # For tests and scripts that need to know which context the renderer makes.
 set(SPH_GL_BACKEND ${sph_gl_backend} CACHE INTERNAL "the renderer's GL context: osmesa or egl")
-# Last resort of the shader search (after $SPH_SHADER_DIR and <exe>/../share/sph2d/shaders).
-target_compile_definitions(sph_render PRIVATE
-  SPH_RENDER_SOURCE_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+set(SPH_GL_TWIN ${sph_gl_twin} CACHE INTERNAL "an EGL twin (sph-render-egl) is built too")
 
 include(GNUInstallDirs)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/
