@@ -7,6 +7,8 @@
 // Columns: ms_per_frame, particles, pixels (the frame's side), fps.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -59,13 +61,18 @@ RenderSettings settings(Mode mode, const benchmark::State& state) {
   return s;
 }
 
-void report(benchmark::State& state, const Renderer& renderer) {
+/// Wall seconds since `start`.
+double since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The counters of a run of the loop that took `seconds` of wall time in all.
+void report(benchmark::State& state, const Renderer& renderer, double seconds) {
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["ms_per_frame"] =
-      // An inverted rate: seconds per (iterations / 1000), i.e. milliseconds per frame.
-      benchmark::Counter(static_cast<double>(state.iterations()) / 1e3,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      1e3 * seconds /
+      static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
   state.counters["particles"] = static_cast<double>(state.range(0));
   state.counters["pixels"] = static_cast<double>(state.range(1));
   state.SetLabel(renderer.gl_renderer());
@@ -74,17 +81,19 @@ void report(benchmark::State& state, const Renderer& renderer) {
 void BM_RenderField(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
   Renderer renderer(settings(Mode::field, state));
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state)
     benchmark::DoNotOptimize(renderer.render(input_of(l)));
-  report(state, renderer);
+  report(state, renderer, since(start));
 }
 
 void BM_RenderParticles(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
   Renderer renderer(settings(Mode::particles, state));
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state)
     benchmark::DoNotOptimize(renderer.render(input_of(l)));
-  report(state, renderer);
+  report(state, renderer, since(start));
 }
 
 // What sph-render pays per frame when it encodes on its own thread: render, then write_png.
@@ -92,10 +101,12 @@ void BM_RenderFieldAndPng(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
   Renderer renderer(settings(Mode::field, state));
   const auto path = std::filesystem::temp_directory_path() / "sph-render-bench.png";
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state)
     sph::render::write_png(path, renderer.render(input_of(l)));
+  const double seconds = since(start);
   std::filesystem::remove(path);
-  report(state, renderer);
+  report(state, renderer, seconds);
 }
 
 void BM_PngOnly(benchmark::State& state) {
@@ -103,11 +114,13 @@ void BM_PngOnly(benchmark::State& state) {
   Renderer renderer(settings(Mode::field, state));
   const Image image = renderer.render(input_of(l));
   const auto path = std::filesystem::temp_directory_path() / "sph-render-bench-png.png";
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state)
     sph::render::write_png(path, image);
+  const double seconds = since(start);
   const auto bytes = std::filesystem::file_size(path);
   std::filesystem::remove(path);
-  report(state, renderer);
+  report(state, renderer, seconds);
   // (A label, not a counter: the CSV reporter needs the same counters in every run.)
   state.SetLabel(std::to_string(bytes / 1024) + " KiB per frame");
 }
