@@ -17,7 +17,8 @@ if(NOT TARGET muparser::muparser)
   add_library(muparser::muparser ALIAS PkgConfig::SPH_MUPARSER)
 endif()
 
-add_library(sph_scene scene.cpp key_table.cpp names.cpp reference.cpp text.cpp)
+include(sources.cmake)
+add_library(sph_scene ${SPH_SCENE_SOURCES})
 add_library(sph::scene ALIAS sph_scene)
 target_include_directories(sph_scene PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sph_scene
