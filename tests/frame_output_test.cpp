@@ -125,7 +125,7 @@ TEST(Playback, EveryShippedSceneMakesAVideoOfThreeSecondsOrMore) {
 #ifdef SPH_HAVE_RENDER
 // A snapshot holds what a frame of its quantity reads and nothing else.
 TEST(FrameOutput, SnapshotHoldsOnlyTheArraysAFrameReads) {
-  auto s = sph::scene::load_scene(scene("taylor_green"), {"particles.spacing=0.1"});
+  auto s = sph::scene::load_scene(scene("taylor_green"), {"particles.spacing=0.05"});
   const sph::Particles p = sph::scene::make_particles(s);
   sph::Particles copy;
   sph::app::copy_frame_arrays(p, sph::render::Quantity::speed, copy);
