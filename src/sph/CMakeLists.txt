@@ -9,6 +9,7 @@ add_library(sph_core
   pair_sweeps_baseline.cpp
   shifting.cpp
   simulation.cpp
+  vorticity.cpp
   walls.cpp
 )
 add_library(sph::core ALIAS sph_core)
