@@ -155,6 +155,19 @@ TEST(Cli, SetOverridesAreApplied) {
   EXPECT_NE(summary.find("\"artificial_viscosity\": true"), std::string::npos);
 }
 
+// --color-range LO,HI fixes the range, auto undoes a scene's (both are output.color_range).
+TEST(Cli, ColorRangeOption) {
+  const fs::path out = fresh_dir("color_range");
+  Result r = run(scene("dam_break") + " --out " + out.string() +
+                 " --steps 1 --color-range 0.5,2.5 --no-render --no-plot --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(read(out / "run.json").find("color_range = [0.5, 2.5]"), std::string::npos);
+  r = run(scene("dam_break") + " --out " + out.string() +
+          " --force --steps 1 --color-range auto --no-render --no-plot --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read(out / "run.json").find("color_range"), std::string::npos);
+}
+
 struct BadInput {
   const char* name;
   std::string args;
@@ -187,6 +200,10 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
            BadInput{"misspelt option", scene("taylor_green") + " --treads 2",
                     "did you mean --threads?"},
            BadInput{"--threads 0", scene("taylor_green") + " --threads 0", "--threads"},
+           BadInput{"--color-range one number", scene("taylor_green") + " --color-range 1",
+                    "--color-range"},
+           BadInput{"--color-range reversed", scene("taylor_green") + " --color-range 2,1",
+                    "output.color_range"},
            BadInput{"--threads -1", scene("taylor_green") + " --threads -1", "--threads"},
            BadInput{"--threads 1025", scene("taylor_green") + " --threads 1025", "--threads"},
            BadInput{"--threads 2^32+1", scene("taylor_green") + " --threads 4294967297",

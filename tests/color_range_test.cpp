@@ -137,5 +137,112 @@ TEST(FirstFrameColorRange, SkipsWallsAndNonFiniteValues) {
   EXPECT_NEAR(hi, 0.84, 1e-12);  // 0.06 x 14
 }
 
+AutoRangeInput auto_input(Quantity q, double flow_speed = 0.0, double sound_speed = 0.0) {
+  AutoRangeInput in;
+  in.quantity = q;
+  in.flow_speed = flow_speed;
+  in.sound_speed = sound_speed;
+  return in;
+}
+
+std::vector<double> linear_values(double lo, double hi, int n = 1001) {
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i)
+    v.push_back(lo + (hi - lo) * i / (n - 1));
+  return v;
+}
+
+// A fluid started hydrostatic: density rises linearly with depth, 1000 .. 1010. The 5 %
+// margin on the percentiles covers the whole profile, so no particle is saturated at t = 0,
+// and the range is no more than 20 % wider than the profile.
+TEST(AutoColorRange, HydrostaticProfileIsNotSaturated) {
+  AutoRangeInput in = auto_input(Quantity::density);
+  in.rest_density = 1000.0;
+  const auto [lo, hi] = auto_color_range(linear_values(1000.0, 1010.0), in);
+  EXPECT_LE(lo, 1000.0);
+  EXPECT_GE(hi, 1010.0);
+  EXPECT_LE(hi - lo, 12.0);
+}
+
+// A flow started uniform (shear layer: U = 1, c = 10, M = 0.1) shows no density variation at
+// t = 0; the range is the predicted one, rho0 (1 +/- M^2 / 2) = [0.995, 1.005], not the
+// rho0 (1 +/- M) that drowned the flow's ~M^2 variation.
+TEST(AutoColorRange, UniformStartGetsTheFlowsMachSquaredVariation) {
+  AutoRangeInput in = auto_input(Quantity::density, 1.0, 10.0);
+  in.symmetric = true;
+  in.centre = 1.0;
+  const auto [lo, hi] = auto_color_range(std::vector<double>(100, 1.0), in);
+  EXPECT_NEAR(lo, 0.995, 1e-12);
+  EXPECT_NEAR(hi, 1.005, 1e-12);
+}
+
+// Pressure: c^2 times the density floor about the median, [100 - 0.5, 100 + 0.5] here.
+TEST(AutoColorRange, PressureFloorIsAboutTheMedian) {
+  const auto [lo, hi] =
+      auto_color_range(std::vector<double>(10, 100.0), auto_input(Quantity::pressure, 1.0, 10.0));
+  EXPECT_LE(lo, 99.5);
+  EXPECT_GE(hi, 100.5);
+  EXPECT_GT(lo, 99.0);
+  EXPECT_LT(hi, 101.0);
+}
+
+// Robust: one particle of 1000 far out (a splash) does not stretch the range.
+TEST(AutoColorRange, OneOutlierDoesNotStretchTheRange) {
+  std::vector<double> values = linear_values(0.0, 1.0, 1000);
+  values.push_back(100.0);
+  const auto [lo, hi] = auto_color_range(values, auto_input(Quantity::pressure));
+  EXPECT_LT(hi, 1.2);
+  EXPECT_GT(lo, -0.2);
+}
+
+// Speed starts at rest (a dam break) and is given room up to 1.1 U; vorticity is symmetric
+// about 0 whatever its values, at least 2 U / box_size either side.
+TEST(AutoColorRange, SpeedAndVorticityFloors) {
+  const auto speed =
+      auto_color_range(std::vector<double>(5, 0.0), auto_input(Quantity::speed, 2.0));
+  EXPECT_EQ(speed.first, 0.0);
+  EXPECT_GE(speed.second, 2.2);
+  EXPECT_LT(speed.second, 2.5);
+  const auto omega = auto_color_range(linear_values(-1.0, 3.0), auto_input(Quantity::vorticity));
+  EXPECT_DOUBLE_EQ(omega.first, -omega.second);
+  EXPECT_GE(omega.second, 3.0);
+  AutoRangeInput at_rest = auto_input(Quantity::vorticity, 1.0);
+  at_rest.box_size = 0.5;
+  const auto still = auto_color_range(std::vector<double>(5, 0.0), at_rest);
+  EXPECT_NEAR(still.second, 4.0, 1e-12);  // 2 x 1 / 0.5
+}
+
+// { centre = c }: symmetric about the given centre; id and custom use the plain extremes.
+TEST(AutoColorRange, SymmetricAboutAGivenCentreAndPlainExtremes) {
+  AutoRangeInput in = auto_input(Quantity::custom);
+  in.symmetric = true;
+  in.centre = 2.0;
+  const auto [lo, hi] = auto_color_range({1.5, 2.0, 3.0}, in);
+  EXPECT_DOUBLE_EQ(lo + hi, 4.0);
+  EXPECT_GE(hi, 3.0);
+  const auto ids = auto_color_range(linear_values(0.0, 99.0, 100), auto_input(Quantity::id));
+  EXPECT_DOUBLE_EQ(ids.first, 0.0);
+  EXPECT_DOUBLE_EQ(ids.second, 99.0);
+  // No values at all still gives a finite range with min < max.
+  const auto none = auto_color_range({}, auto_input(Quantity::density));
+  EXPECT_LT(none.first, none.second);
+}
+
+// The flow scales: the free-fall speed across the box where gravity acts (dam break: g =
+// 9.81, H = 0.25: sqrt(2 g H) = 2.215), the initial speed where it is larger; c(rho0).
+TEST(AutoColorRange, FlowScalesFromGravityAndTheInitialSpeed) {
+  sph::FluidParams f = fluid(sph::EquationOfState::tait, 1000.0, 14.0, 7.0);
+  f.gravity_y = -9.81;
+  RenderSettings s;
+  set_flow_scales(s, f, sph::Domain{0.5, 0.25, false, false}, 0.0);
+  EXPECT_NEAR(s.flow_speed, std::sqrt(2.0 * 9.81 * 0.25), 1e-12);
+  EXPECT_NEAR(s.sound_speed, 14.0, 1e-9);
+  set_flow_scales(s, f, sph::Domain{0.5, 0.25, false, false}, 5.0);
+  EXPECT_DOUBLE_EQ(s.flow_speed, 5.0);
+  EXPECT_EQ(si_unit(Quantity::pressure), "Pa");
+  EXPECT_EQ(si_unit(Quantity::vorticity), "1/s");
+  EXPECT_EQ(si_unit(Quantity::id), "");
+}
+
 }  // namespace
 }  // namespace sph::render

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -179,6 +180,39 @@ TEST(FrameLayout, WithoutTheBarTheFieldFillsTheFrame) {
   EXPECT_EQ(l.field.x, 8);
   EXPECT_TRUE(l.ticks.empty());
   EXPECT_EQ(l.bar, PixelRect{});
+}
+
+// The bar's place follows from the frame's and the box's shapes only: ranges whose labels
+// differ in width (0.5 against -12345.7) put it in the same place, beside a box no wider
+// than the frame and below a wider one (it jumped with the labels' width before).
+TEST(FrameLayout, BarPlaceDoesNotDependOnTheLabels) {
+  const TextRasterizer text = labels_font(13);
+  for (const auto& [w, h, aspect, beside] :
+       {std::tuple{512, 512, 1.0, true}, std::tuple{512, 512, 1.2, false},
+        std::tuple{1000, 500, 2.0, true}, std::tuple{512, 512, 5.0, false},
+        std::tuple{256, 384, 0.5, true}}) {
+    RenderSettings s;
+    s.width = w;
+    s.height = h;
+    const FrameLayout narrow = compute_layout(s, &text, {0.0, 0.5}, aspect);
+    const FrameLayout wide = compute_layout(s, &text, {-12345.7, 98765.4}, aspect);
+    EXPECT_EQ(narrow.bar_beside, beside) << w << "x" << h << " aspect " << aspect;
+    EXPECT_EQ(wide.bar_beside, beside) << w << "x" << h << " aspect " << aspect;
+  }
+}
+
+// One precision: with no room for interior ticks the two ends still show the same number of
+// decimals ("0.99" and "1.01", not "0.9900" and "1.010").
+TEST(ColorbarTicks, EndsShareOnePrecisionWithoutInteriorTicks) {
+  for (const auto& [lo, hi] : {std::pair{0.99, 1.01}, std::pair{0.9923, 1.0061},
+                               std::pair{-3.7, 12.9}, std::pair{99.8, 100.2}}) {
+    const auto ticks = colorbar_ticks(lo, hi, 0, 0.0);
+    ASSERT_EQ(ticks.size(), 2u);
+    EXPECT_EQ(decimals_of(ticks[0].label), decimals_of(ticks[1].label))
+        << ticks[0].label << " " << ticks[1].label;
+  }
+  EXPECT_EQ(labels_of(colorbar_ticks(0.99, 1.01, 0, 0.0)),
+            (std::vector<std::string>{"0.99", "1.01"}));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "render/arrows.hpp"
 #include "render/image_diff.hpp"
 #include "render/png_io.hpp"
 #include "render_lattice.hpp"
@@ -237,8 +238,10 @@ TEST(Renderer, RangeIsChosenOnceFromTheFirstFrame) {
   const Image first = r.render(input_of(l));
   write_png(test_output("density_wave.png"), first);
   const auto range = *r.range();
-  EXPECT_NEAR(range.first, 0.98, 1e-3);
-  EXPECT_NEAR(range.second, 1.02, 1e-3);
+  // auto: the 1st..99th percentiles widened by 5 % of their span, rounded outward: the wave's
+  // +/- 0.02 (to within its sampling) becomes +/- 0.022.
+  EXPECT_NEAR(range.first, 0.978, 1e-3);
+  EXPECT_NEAR(range.second, 1.022, 1e-3);
   EXPECT_NEAR(range.first + range.second, 2.0, 1e-12);  // symmetric about rho0
   for (double& rho : l.particles.density)
     rho = 1.0 + 3.0 * (rho - 1.0);
@@ -344,8 +347,8 @@ TEST(Renderer, ParticlesModeDrawsDiscsInTheirColours) {
                 1)
           << "particle " << i;
     }
-    // The box centre is a cell corner between four discs (n even): background.
-    EXPECT_EQ(max_channel_difference(pixel_at(0.5, 0.5), background_rgb), 0);
+    // The box centre is a cell corner between four discs (n even): the map's empty colour.
+    EXPECT_EQ(max_channel_difference(pixel_at(0.5, 0.5), map.empty), 0);
   }
 }
 
@@ -391,6 +394,137 @@ TEST(Renderer, WallParticlesAreGreyAndDoNotContribute) {
   }
   EXPECT_GT(grey, 8 * 10);
   EXPECT_EQ(differing, 0);
+}
+
+// Oracle: the periodic shear u = U sin(2 pi y) has vorticity -2 pi U cos(2 pi y). The frame
+// of Quantity::vorticity (computed by the renderer with sph::vorticity) in the range
+// +/- 2 pi U must show, on every row, the map's colour of the analytic value: within 6 units
+// of 255 per channel (the SPH curl's 2 % error, kernel smoothing of the cosine ~1 %, and the
+// map's steepest channel, about 1.3 units per 1/255 of t).
+TEST(Renderer, VorticityOfAShearIsTheAnalyticCurl) {
+  Lattice l = square_lattice(64, 64);
+  const double u0 = 0.5, k = 2.0 * std::numbers::pi;
+  for (std::size_t i = 0; i < l.particles.size(); ++i)
+    l.particles.vx[i] = u0 * std::sin(k * l.particles.y[i]);
+  RenderSettings s;
+  s.width = 320;
+  s.height = 256;
+  s.quantity = Quantity::vorticity;
+  s.has_range = true;
+  s.range_min = -k * u0;
+  s.range_max = k * u0;
+  Renderer r(s);
+  const Image image = r.render(input_of(l));
+  write_png(test_output("vorticity_shear.png"), image);
+  EXPECT_EQ(r.settings().colormap, "coolwarm");  // signed: the diverging default
+  const PixelRect rect = *r.field_rect();
+  const Colormap& map = find_colormap("coolwarm");
+  int worst = 0;
+  for (int py = 0; py < rect.height; ++py) {
+    const double y = (rect.height - py - 0.5) * l.height / rect.height;
+    const Rgb8 expected = map.sample_rgb8(0.5 - 0.5 * std::cos(k * y));
+    for (int px = 0; px < rect.width; px += 7) {
+      worst =
+          std::max(worst, max_channel_difference(image.pixel(rect.x + px, rect.y + py), expected));
+    }
+  }
+  EXPECT_LE(worst, 6);
+  RecordProperty("worst_channel_error", worst);
+  // The automatic range of a signed quantity is symmetric about 0 and holds the peaks.
+  RenderSettings automatic = s;
+  automatic.has_range = false;
+  Renderer a(automatic);
+  (void)a.render(input_of(l));
+  EXPECT_DOUBLE_EQ(a.range()->first, -a.range()->second);
+  EXPECT_GE(a.range()->second, 0.98 * k * u0);
+}
+
+// Empty space (no particle within 2h) is the map's empty colour, not the frame's.
+TEST(Renderer, EmptySpaceHasTheMapsEmptyColour) {
+  Lattice l = square_lattice(32, 32);
+  sph::Particles& p = l.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.x[i] *= 0.5;  // the left half only, twice as dense
+  for (double& m : p.mass)
+    m *= 0.5;
+  RenderSettings s;
+  s.quantity = Quantity::speed;
+  Renderer r(s);
+  const Image image = r.render(input_of(l, {}, false));
+  const PixelRect rect = *r.field_rect();
+  const Colormap& map = find_colormap("viridis");
+  EXPECT_EQ(
+      max_channel_difference(image.pixel(rect.x + rect.width * 9 / 10, rect.y + 10), map.empty), 0);
+  EXPECT_NE(map.empty, background_rgb);
+}
+
+// Arrows: a uniform flow along +x gets white arrow pixels in the field; without the overlay
+// (or at rest) there are none. Each cell's arrow is the mean velocity of its particles.
+TEST(Renderer, VelocityArrowsAreAnOptionalOverlay) {
+  Lattice l = square_lattice(32, 32);
+  for (double& u : l.particles.vx)
+    u = 1.0;
+  RenderSettings s;
+  s.quantity = Quantity::speed;
+  s.has_range = true;
+  s.range_min = 0.0;
+  s.range_max = 2.0;
+  auto white_in_field = [&](const RenderSettings& settings, const Lattice& lattice) {
+    Renderer r(settings);
+    const Image image = r.render(input_of(lattice));
+    const PixelRect rect = *r.field_rect();
+    int white = 0;
+    for (int y = rect.y; y < rect.y + rect.height; ++y) {
+      for (int x = rect.x; x < rect.x + rect.width; ++x) {
+        if (max_channel_difference(image.pixel(x, y), Rgb8{255, 255, 255}) == 0) ++white;
+      }
+    }
+    if (settings.arrows) write_png(test_output("arrows.png"), image);
+    return white;
+  };
+  EXPECT_EQ(white_in_field(s, l), 0);
+  s.arrows = true;
+  s.arrow_cells = 8;
+  EXPECT_GT(white_in_field(s, l), 64 * 10);  // 8 x 8 arrows of tens of pixels each
+  Lattice still = square_lattice(32, 32);
+  EXPECT_EQ(white_in_field(s, still), 0);
+  double cell = 0.0;
+  const auto arrows = detail::velocity_arrows(input_of(l), 8, cell);
+  ASSERT_EQ(arrows.size(), 64u);
+  EXPECT_DOUBLE_EQ(cell, 0.125);
+  for (const auto& a : arrows) {
+    EXPECT_NEAR(a.vx, 1.0, 1e-12);
+    EXPECT_NEAR(a.vy, 0.0, 1e-12);
+  }
+}
+
+// Units: the time label and the bar's label carry them; the field is the same.
+TEST(Renderer, UnitsChangeOnlyTheLabels) {
+  Lattice l = square_lattice(20, 20);
+  RenderSettings s;
+  s.quantity = Quantity::id;
+  Renderer plain(s);
+  s.time_unit = "s";
+  s.value_unit = "kg/m^3";
+  Renderer with_units(s);
+  const Image a = plain.render(input_of(l));
+  const Image b = with_units.render(input_of(l));
+  write_png(test_output("units.png"), b);
+  EXPECT_EQ(with_units.settings().label, "id [kg/m^3]");
+  const PixelRect rect = *plain.field_rect();
+  EXPECT_EQ(rect, *with_units.field_rect());
+  int changed_field = 0, changed_top = 0;
+  for (int y = 0; y < a.height; ++y) {
+    for (int x = 0; x < a.width; ++x) {
+      if (std::equal(a.pixel(x, y), a.pixel(x, y) + 3, b.pixel(x, y))) continue;
+      const bool inside =
+          x >= rect.x && x < rect.x + rect.width && y >= rect.y && y < rect.y + rect.height;
+      if (inside) ++changed_field;
+      if (y < rect.y) ++changed_top;
+    }
+  }
+  EXPECT_EQ(changed_field, 0);
+  EXPECT_GT(changed_top, 20);
 }
 
 TEST(Renderer, RejectsBadSettingsAndInput) {

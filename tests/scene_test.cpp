@@ -98,6 +98,12 @@ void expect_same_scene(const Scene& a, const Scene& b) {
     EXPECT_EQ(a.output.color_min, b.output.color_min);
     EXPECT_EQ(a.output.color_max, b.output.color_max);
   }
+  EXPECT_EQ(a.output.color_range_symmetric, b.output.color_range_symmetric);
+  if (a.output.color_range_symmetric) {
+    EXPECT_EQ(a.output.color_centre, b.output.color_centre);
+  }
+  EXPECT_EQ(a.output.units, b.output.units);
+  EXPECT_EQ(a.output.arrows, b.output.arrows);
   EXPECT_EQ(a.output.colormap, b.output.colormap);
   EXPECT_EQ(a.output.video, b.output.video);
   EXPECT_EQ(a.output.video_name, b.output.video_name);
@@ -338,6 +344,35 @@ TEST(Overrides, CreateGroupsTheFileLacks) {
   EXPECT_EQ(scene.output.width, 64);
 }
 
+// output.color_range: "auto" undoes a scene's fixed range (dam_break sets [0, 3]),
+// { centre = c } asks for an automatic range symmetric about c; both read back from to_toml.
+TEST(Overrides, ColorRangeAutoAndSymmetric) {
+  const Scene fixed = sph::scene::load_scene(scene_path("dam_break"));
+  EXPECT_TRUE(fixed.output.has_color_range);
+  const Scene automatic =
+      sph::scene::load_scene(scene_path("dam_break"), {"output.color_range=auto"});
+  EXPECT_FALSE(automatic.output.has_color_range);
+  EXPECT_FALSE(automatic.output.color_range_symmetric);
+  const Scene centred = sph::scene::load_scene(
+      scene_path("dam_break"),
+      {"output.color_range={ centre = 1000 }", "output.units=SI", "output.arrows=true"});
+  EXPECT_FALSE(centred.output.has_color_range);
+  EXPECT_TRUE(centred.output.color_range_symmetric);
+  EXPECT_EQ(centred.output.color_centre, 1000.0);
+  EXPECT_EQ(centred.output.units, "SI");
+  EXPECT_TRUE(centred.output.arrows);
+  const Scene back = sph::scene::parse_scene(to_toml(centred), "back.toml");
+  expect_same_scene(centred, back);
+  for (const char* bad :
+       {"output.color_range=fixed", "output.color_range={ middle = 1 }", "output.units=imperial"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_THROW(sph::scene::load_scene(scene_path("dam_break"), {bad}), SceneError);
+  }
+  // Defaults write nothing new: a scene without them reads back to the same text.
+  EXPECT_EQ(to_toml(automatic).find("units"), std::string::npos);
+  EXPECT_EQ(to_toml(automatic).find("arrows"), std::string::npos);
+}
+
 TEST(Overrides, LastOneWins) {
   const Scene scene =
       sph::scene::load_scene(scene_path("taylor_green"), {"time.cfl=0.1", "time.cfl=0.2"});
@@ -562,7 +597,7 @@ const std::vector<ErrorCase> error_cases{
     {"csv_every_zero", "[output]\ncsv_every = 0\n", 2, "output.csv_every", ">= 1"},
     {"dump_every_negative", "[output]\ndump_every = -1\n", 2, "output.dump_every", ">= 0"},
     {"fps_zero", "[output]\nfps = 0\n", 2, "output.fps", "(0, 10000]"},
-    {"color_unknown", "[output]\ncolor = \"vorticity\"\n", 2, "output.color",
+    {"color_unknown", "[output]\ncolor = \"enstrophy\"\n", 2, "output.color",
      "not one of density | speed | pressure"},
     {"mode_unknown", "[output]\nmode = \"points\"\n", 2, "output.mode",
      "not one of field | particles"},

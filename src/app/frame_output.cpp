@@ -39,15 +39,16 @@ sph::render::RenderSettings frame_settings(const sph::scene::Scene& scene,
   settings.has_range = scene.output.has_color_range;
   settings.range_min = scene.output.color_min;
   settings.range_max = scene.output.color_max;
-  if (!settings.has_range) {
-    if (const auto range =
-            sph::render::physical_color_range(*quantity, scene.sim.fluid, initial_max_speed)) {
-      std::tie(settings.range_min, settings.range_max) = *range;
-      settings.has_range = true;
-    }
-  }
+  settings.symmetric_range = scene.output.color_range_symmetric;
+  if (settings.symmetric_range) settings.range_centre = scene.output.color_centre;
+  sph::render::set_flow_scales(settings, scene.sim.fluid, scene.sim.domain, initial_max_speed);
   settings.rest_density = scene.sim.fluid.rest_density;
   settings.label = scene.output.color;
+  if (scene.output.units == "SI") {
+    settings.time_unit = std::string("s");  // (a literal trips GCC 12's -Wrestrict)
+    settings.value_unit = sph::render::si_unit(*quantity);
+  }
+  settings.arrows = scene.output.arrows;
   if (const std::string problem = sph::render::check_settings(settings); !problem.empty()) {
     throw UsageError(where + "[output]: " + problem);
   }

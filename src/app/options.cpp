@@ -96,7 +96,11 @@ void declare_options(Table& t) {
   value(t, "--dump-every", "K", "particle dump every K steps (same as --set output.dump_every=K)",
         true);
   flag(t, "--no-render", "write no frames (the CSV, dumps and run.json only)", true);
-  value(t, "--color", "Q", "colour frames by density | speed | pressure (output.color)", true);
+  value(t, "--color", "Q",
+        "colour frames by density | speed | pressure | vorticity | id\n(output.color)", true);
+  value(t, "--color-range", "LO,HI",
+        "colour range LO,HI or auto (output.color_range; default auto:\nfrom the first frame)",
+        true);
   value(t, "--mode", "M", "field | particles (output.mode)", true);
   flag(t, "--video",
        "encode the frames to DIR/NAME.mp4 at the end (output.video; needs\n"
@@ -145,6 +149,24 @@ double parse_positive(const std::string& option, const std::string& text) {
 
 constexpr long long kNoMax = 0x7fffffffffffffffLL;
 
+/// The TOML value of --color-range: "auto" as it is, "LO,HI" as [LO, HI] (the scene's
+/// checks then apply); anything else is a usage error.
+std::string color_range_value(const std::string& text) {
+  if (text == "auto") return "\"auto\"";
+  const auto comma = text.find(',');
+  auto number = [&](const std::string& part) {
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+      throw UsageError("--color-range: expected LO,HI (two numbers) or auto, got '" + text + "'");
+    }
+    return part;
+  };
+  if (comma == std::string::npos) number("");
+  return "[" + number(text.substr(0, comma)) + ", " + number(text.substr(comma + 1)) + "]";
+}
+
 /// One option occurrence, in command-line order, applied to `o`.
 void apply(Options& o, const std::string& name, const std::string& text) {
   if (name == "--out") {
@@ -172,6 +194,8 @@ void apply(Options& o, const std::string& name, const std::string& text) {
     o.render = false;
   } else if (name == "--color") {
     o.overrides.push_back("output.color=" + text);
+  } else if (name == "--color-range") {
+    o.overrides.push_back("output.color_range=" + color_range_value(text));
   } else if (name == "--mode") {
     o.overrides.push_back("output.mode=" + text);
   } else if (name == "--video") {

@@ -9,6 +9,7 @@ find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(sph_render
+  arrows.cpp
   color_range.cpp
   colorbar_layout.cpp
   colormap.cpp

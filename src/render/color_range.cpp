@@ -37,6 +37,34 @@ std::optional<std::pair<double, double>> physical_color_range(Quantity quantity,
   return std::pair{low, high};
 }
 
+void set_flow_scales(RenderSettings& settings, const sph::FluidParams& fluid,
+                     const sph::Domain& domain, double initial_max_speed) {
+  const sph::EquationOfStateModel eos(fluid);
+  const double fall =
+      2.0 * (std::abs(fluid.gravity_x) * domain.width + std::abs(fluid.gravity_y) * domain.height);
+  const double speed = std::max(initial_max_speed, std::sqrt(fall));
+  const double sound = std::sqrt(eos.sound_speed_squared(fluid.rest_density));
+  settings.flow_speed = std::isfinite(speed) ? speed : 0.0;
+  settings.sound_speed = std::isfinite(sound) ? sound : 0.0;
+}
+
+std::string si_unit(Quantity quantity) {
+  switch (quantity) {
+    case Quantity::density:
+      return "kg/m^3";
+    case Quantity::speed:
+      return "m/s";
+    case Quantity::pressure:
+      return "Pa";
+    case Quantity::vorticity:
+      return "1/s";
+    case Quantity::id:
+    case Quantity::custom:
+      return "";
+  }
+  return "";
+}
+
 double drawn_value(const FrameInput& frame, Quantity quantity, std::size_t i) {
   const Particles& p = *frame.particles;
   switch (quantity) {
@@ -46,26 +74,96 @@ double drawn_value(const FrameInput& frame, Quantity quantity, std::size_t i) {
       return std::hypot(p.vx[i], p.vy[i]);
     case Quantity::pressure:
       return p.pressure[i];
+    case Quantity::id:
+      return static_cast<double>(p.id[i]);
+    case Quantity::vorticity:
     case Quantity::custom:
       return frame.custom_values[i];
   }
   return 0.0;
 }
 
-std::pair<double, double> first_frame_color_range(const FrameInput& frame, Quantity quantity,
-                                                  bool diverging, double rest_density) {
+std::vector<double> fluid_values(const FrameInput& frame, Quantity quantity) {
   const Particles& p = *frame.particles;
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
+  std::vector<double> values;
+  values.reserve(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!p.kind.empty() && p.kind[i] == ParticleKind::wall) continue;
     const double v = drawn_value(frame, quantity, i);
-    if (!std::isfinite(v)) continue;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
+    if (std::isfinite(v)) values.push_back(v);
   }
-  if (!(hi >= lo)) lo = hi = 0.0;  // no fluid particle
+  return values;
+}
+
+std::pair<double, double> first_frame_color_range(const FrameInput& frame, Quantity quantity,
+                                                  bool diverging, double rest_density) {
+  const std::vector<double> values = fluid_values(frame, quantity);
+  double lo = 0.0, hi = 0.0;  // no fluid particle
+  if (!values.empty()) {
+    const auto [min, max] = std::minmax_element(values.begin(), values.end());
+    lo = *min;
+    hi = *max;
+  }
   return rounded_color_range(quantity, diverging, rest_density, lo, hi);
+}
+
+namespace {
+
+/// The q-quantile of sorted, non-empty values (linear between neighbours).
+double quantile(const std::vector<double>& sorted, double q) {
+  const double s = q * static_cast<double>(sorted.size() - 1);
+  const auto k = static_cast<std::size_t>(std::floor(s));
+  if (k + 1 >= sorted.size()) return sorted.back();
+  return sorted[k] + (s - static_cast<double>(k)) * (sorted[k + 1] - sorted[k]);
+}
+
+/// [centre - half, centre + half], half rounded up to two significant digits.
+std::pair<double, double> symmetric_about(double centre, double half) {
+  if (!(half > 0.0) || !std::isfinite(half)) half = std::max(1e-3 * std::abs(centre), 1e-12);
+  const double unit = std::pow(10.0, std::floor(std::log10(half)) - 1.0);
+  const double rounded = std::ceil(half / unit - 1e-9) * unit;
+  const std::pair range{centre - rounded, centre + rounded};
+  if (finite_and_ordered(range)) return range;
+  const std::pair plain{centre - half, centre + half};
+  return finite_and_ordered(plain) ? plain : widened(centre);
+}
+
+}  // namespace
+
+std::pair<double, double> auto_color_range(std::vector<double> values, const AutoRangeInput& in) {
+  const Quantity q = in.quantity;
+  const bool robust = q != Quantity::id && q != Quantity::custom;
+  std::sort(values.begin(), values.end());
+  if (values.empty()) values.push_back(std::isfinite(in.centre) ? in.centre : 0.0);
+  double lo = quantile(values, robust ? 0.01 : 0.0);
+  double hi = quantile(values, robust ? 0.99 : 1.0);
+  if (robust) {
+    const double margin = 0.05 * (hi - lo);
+    lo -= margin;
+    hi += margin;
+  }
+  const double median = quantile(values, 0.5);
+  // The flow's predicted variation (half-width), where its scales are known.
+  const double mach = in.sound_speed > 0.0 ? in.flow_speed / in.sound_speed : 0.0;
+  const double density_half = 0.5 * in.rest_density * mach * mach;
+  double centre = in.centre;
+  if (!std::isfinite(centre)) {
+    centre = q == Quantity::density ? in.rest_density : q == Quantity::pressure ? median : 0.0;
+  }
+  double floor_half = 0.0;  // about `centre` when symmetric, about the median otherwise
+  if (q == Quantity::density) floor_half = density_half;
+  if (q == Quantity::pressure) floor_half = in.sound_speed * in.sound_speed * density_half;
+  if (q == Quantity::vorticity) floor_half = 2.0 * in.flow_speed / in.box_size;
+  if (q == Quantity::speed) hi = std::max(hi, 1.1 * in.flow_speed);
+  if (in.symmetric || q == Quantity::vorticity) {
+    const double half = std::max({std::abs(hi - centre), std::abs(lo - centre), floor_half});
+    return symmetric_about(centre, half);
+  }
+  const double floor_centre = q == Quantity::density ? in.rest_density : median;
+  lo = std::min(lo, floor_centre - floor_half);
+  hi = std::max(hi, floor_centre + floor_half);
+  return rounded_color_range(q == Quantity::speed ? q : Quantity::custom, false, in.rest_density,
+                             lo, hi);
 }
 
 std::pair<double, double> rounded_color_range(Quantity quantity, bool diverging,

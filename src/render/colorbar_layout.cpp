@@ -170,7 +170,10 @@ std::string format_end(double v) {
 std::vector<Tick> colorbar_ticks(double lo, double hi, int max_interior, double min_gap) {
   max_interior = std::min(max_interior, max_interior_ticks);
   const double span = hi - lo;
-  const TickStep round = round_step(lo, hi, max_interior);
+  // With no room for interior ticks the step still sets the ends' decimals, so that the two
+  // ends show the same precision ("0.990" and "1.010", not "0.9900" and "1.010").
+  const bool interior = max_interior > 0;
+  const TickStep round = round_step(lo, hi, std::max(max_interior, 1));
   const double step = round.step;
   int decimals = round.decimals;
   const double magnitude = std::max(std::abs(lo), std::abs(hi));
@@ -191,7 +194,7 @@ std::vector<Tick> colorbar_ticks(double lo, double hi, int max_interior, double 
     // The whole multiples k of the step in [lo, hi]: at most max_interior + 2 by the step's
     // choice, one more at either end through the tolerances; that count bounds the loop.
     const double first = std::ceil(lo / step - 1e-9);
-    for (int i = 0; i < max_interior + 6; ++i) {
+    for (int i = 0; i < std::max(max_interior, 1) + 6; ++i) {
       const double k = first + i;
       if (!(k * step <= hi + tiny)) break;
       const double v = std::abs(k) < 0.5 ? 0.0 : k * step;
@@ -200,7 +203,7 @@ std::vector<Tick> colorbar_ticks(double lo, double hi, int max_interior, double 
         lo_round = true;
       } else if (std::abs(v - hi) <= tiny) {
         hi_round = true;
-      } else if (t >= min_gap && t <= 1.0 - min_gap) {
+      } else if (interior && t >= min_gap && t <= 1.0 - min_gap) {
         interior_values.push_back(v);
       }
     }
@@ -235,10 +238,11 @@ FrameLayout compute_layout(const RenderSettings& settings, const TextRasterizer*
   s.bar_thickness = std::max(8, font_px);
   s.tick_len = std::max(3, font_px / 4);
   s.line = text->line_height();
-  const FrameLayout side = layout_beside(best, s, *text, W, H, box_aspect, range);
-  const FrameLayout below = layout_below(best, s, *text, W, H, box_aspect, range);
-  const auto area = [](const PixelRect& r) { return static_cast<long>(r.width) * r.height; };
-  return area(below.field) > area(side.field) ? below : side;
+  // The bar's place follows from the shapes alone, never from its labels' widths: beside
+  // a box no wider (relative to its height) than the frame, below a wider one.
+  const bool beside = box_aspect * H <= static_cast<double>(W);
+  return beside ? layout_beside(best, s, *text, W, H, box_aspect, range)
+                : layout_below(best, s, *text, W, H, box_aspect, range);
 }
 
 void draw_decorations(Image& image, const FrameLayout& l, const RenderSettings& settings,
@@ -248,7 +252,8 @@ void draw_decorations(Image& image, const FrameLayout& l, const RenderSettings& 
   const int baseline = l.field.y - std::max(2, text->ascent() / 3) - text->descent();
   if (settings.draw_time) {
     char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "t = %.3f", time);
+    std::snprintf(buffer, sizeof buffer, "t = %.3f%s%s", time,
+                  settings.time_unit.empty() ? "" : " ", settings.time_unit.c_str());
     text->draw(image, l.field.x, baseline, buffer, text_rgb);
   }
   if (!settings.draw_colorbar) return;

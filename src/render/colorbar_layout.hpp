@@ -30,12 +30,13 @@ std::string format_end(double v);
 /// Ticks of the colour bar [lo, hi]: both ends, labelled with their values, and round
 /// values between them: the multiples of the finest step of 1, 2, 2.5 or 5 x 10^k that has
 /// at most `max_interior` + 2 multiples in [lo, hi] (`max_interior` itself at most
-/// max_interior_ticks; 0: no interior ticks), so up to `max_interior` + 2 interior ticks
-/// when the ends are not round. An interior tick closer than `min_gap` (a fraction of the
-/// bar) to an end is dropped; a round value at an end replaces the end's label.
-/// Bounded for every input: a range that is empty, not finite, narrower than 1e-290 or
-/// narrower than 1e-12 of its magnitude (no round step the doubles resolve there) gets its
-/// two ends only, labelled with format_end.
+/// max_interior_ticks; 0: no interior ticks, the ends labelled at the step of 1 interior
+/// tick), so up to `max_interior` + 2 interior ticks when the ends are not round. Every
+/// label shows the same number of decimals. An interior tick closer than `min_gap` (a fraction of
+/// the bar) to an end is dropped; a round value at an end replaces the end's label. Bounded for
+/// every input: a range that is empty, not finite, narrower than 1e-290 or narrower than 1e-12 of
+/// its magnitude (no round step the doubles resolve there) gets its two ends only, labelled with
+/// format_end.
 std::vector<Tick> colorbar_ticks(double lo, double hi, int max_interior, double min_gap);
 
 /// The frame's parts [pixels].
@@ -48,8 +49,9 @@ struct FrameLayout {
 };
 
 /// The layout of a settings.width x settings.height frame showing a box of aspect ratio
-/// `box_aspect` (width / height) with colour range `range`: the bar beside or below the
-/// field, whichever leaves the field more pixels. `text` gives the labels' metrics; null
+/// `box_aspect` (width / height) with colour range `range`: the bar beside the field when
+/// box_aspect <= width / height, else below it (fixed by the shapes, not by the labels, so
+/// the same for every quantity of a run). `text` gives the labels' metrics; null
 /// when neither the bar nor the time is drawn.
 FrameLayout compute_layout(const RenderSettings& settings, const TextRasterizer* text,
                            std::pair<double, double> range, double box_aspect);

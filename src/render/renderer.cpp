@@ -11,11 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "render/arrows.hpp"
 #include "render/color_range.hpp"
 #include "render/colorbar_layout.hpp"
 #include "render/colormap.hpp"
 #include "render/gl_program.hpp"
 #include "render/text.hpp"
+#include "sph/vorticity.hpp"
 
 #ifndef SPH_RENDER_SOURCE_SHADER_DIR
 #define SPH_RENDER_SOURCE_SHADER_DIR ""
@@ -42,8 +44,12 @@ void check_frame(const FrameInput& frame, Quantity quantity) {
   const std::size_t n = p.size();
   if (p.y.size() != n || p.mass.size() != n || p.density.size() != n ||
       (!p.kind.empty() && p.kind.size() != n) ||
-      (quantity == Quantity::speed && (p.vx.size() != n || p.vy.size() != n)) ||
+      ((quantity == Quantity::speed || quantity == Quantity::vorticity) &&
+       (p.vx.size() != n || p.vy.size() != n)) ||
       (quantity == Quantity::pressure && p.pressure.size() != n) ||
+      (quantity == Quantity::id && p.id.size() != n) ||
+      (quantity == Quantity::vorticity && !frame.custom_values.empty() &&
+       frame.custom_values.size() != n) ||
       (quantity == Quantity::custom && frame.custom_values.size() != n)) {
     throw std::invalid_argument("render: particle arrays (or custom values) differ in size");
   }
@@ -72,6 +78,10 @@ std::string_view to_string(Quantity quantity) {
       return "speed";
     case Quantity::pressure:
       return "pressure";
+    case Quantity::vorticity:
+      return "vorticity";
+    case Quantity::id:
+      return "id";
     case Quantity::custom:
       return "custom";
   }
@@ -85,7 +95,8 @@ std::optional<Mode> parse_mode(std::string_view name) {
 }
 
 std::optional<Quantity> parse_quantity(std::string_view name) {
-  for (Quantity q : {Quantity::density, Quantity::speed, Quantity::pressure, Quantity::custom}) {
+  for (Quantity q : {Quantity::density, Quantity::speed, Quantity::pressure, Quantity::vorticity,
+                     Quantity::id, Quantity::custom}) {
     if (to_string(q) == name) return q;
   }
   return std::nullopt;
@@ -109,6 +120,12 @@ std::string check_settings(const RenderSettings& s) {
   if (!(s.rest_density > 0.0) || !std::isfinite(s.rest_density)) {
     return "rest_density must be positive and finite";
   }
+  if (std::isinf(s.range_centre)) return "colour range centre must be finite";
+  if (!(s.flow_speed >= 0.0 && s.sound_speed >= 0.0) || !std::isfinite(s.flow_speed) ||
+      !std::isfinite(s.sound_speed)) {
+    return "flow_speed and sound_speed must be finite and >= 0";
+  }
+  if (s.arrow_cells < 4 || s.arrow_cells > 256) return "arrow_cells must lie in [4, 256]";
   if (!s.colormap.empty()) {
     try {
       find_colormap(s.colormap);
@@ -154,6 +171,7 @@ struct Renderer::Impl {
   std::vector<float> instances;  // scratch: x, y, value, volume or radius
   std::vector<float> wall_instances;
   std::vector<unsigned char> readback;
+  std::vector<double> derived;  // per-particle values the renderer computes (vorticity)
 
   explicit Impl(const RenderSettings& s);
   ~Impl();
@@ -168,14 +186,16 @@ struct Renderer::Impl {
   void draw_discs(const FrameInput& frame, const std::vector<float>& data,
                   const glm::mat4& projection, double max_radius, bool flat);
   void read_field(Image& image);
+  std::pair<double, double> choose_range(const FrameInput& frame) const;
 };
 
 Renderer::Impl::Impl(const RenderSettings& s) : settings(s) {
   if (const std::string problem = check_settings(s); !problem.empty()) {
     throw std::invalid_argument(problem);
   }
+  const bool signed_default = s.quantity == Quantity::density || s.quantity == Quantity::vorticity;
   const std::string name =
-      !s.colormap.empty() ? s.colormap : (s.quantity == Quantity::density ? "coolwarm" : "viridis");
+      !s.colormap.empty() ? s.colormap : (signed_default ? "coolwarm" : "viridis");
   colormap = &find_colormap(name);
   settings.colormap = name;
   if (settings.label.empty()) {
@@ -183,6 +203,7 @@ Renderer::Impl::Impl(const RenderSettings& s) : settings(s) {
                          ? "speed |v|"
                          : std::string(to_string(settings.quantity));
   }
+  if (!settings.value_unit.empty()) settings.label += " [" + settings.value_unit + "]";
   if (s.has_range) range = std::pair{s.range_min, s.range_max};
   if (s.draw_colorbar || s.draw_time) {
     const int font_px =
@@ -404,8 +425,8 @@ void Renderer::Impl::draw_field(const FrameInput& frame, const glm::mat4& projec
   glUniform1f(glGetUniformLocation(resolve_program, "u_range_max"),
               static_cast<float>(hi - range_centre()));
   glUniform1f(glGetUniformLocation(resolve_program, "u_min_weight"), min_weight);
-  glUniform3f(glGetUniformLocation(resolve_program, "u_background"), background_rgb[0] / 255.0f,
-              background_rgb[1] / 255.0f, background_rgb[2] / 255.0f);
+  glUniform3f(glGetUniformLocation(resolve_program, "u_background"), colormap->empty[0] / 255.0f,
+              colormap->empty[1] / 255.0f, colormap->empty[2] / 255.0f);
   glBindVertexArray(empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
 }
@@ -464,14 +485,30 @@ void Renderer::Impl::read_field(Image& image) {
   }
 }
 
-Image Renderer::render(const FrameInput& frame) {
+std::pair<double, double> Renderer::Impl::choose_range(const FrameInput& frame) const {
+  AutoRangeInput in;
+  in.quantity = settings.quantity;
+  in.symmetric =
+      settings.symmetric_range || (settings.quantity == Quantity::density && colormap->diverging);
+  in.centre = settings.range_centre;
+  in.rest_density = settings.rest_density;
+  in.flow_speed = settings.flow_speed;
+  in.sound_speed = settings.sound_speed;
+  in.box_size = std::min(frame.width, frame.height);
+  return auto_color_range(fluid_values(frame, settings.quantity), in);
+}
+
+Image Renderer::render(const FrameInput& given) {
   Impl& s = *impl_;
-  check_frame(frame, s.settings.quantity);
-  s.make_current();
-  if (!s.range) {
-    s.range = first_frame_color_range(frame, s.settings.quantity, s.colormap->diverging,
-                                      s.settings.rest_density);
+  check_frame(given, s.settings.quantity);
+  FrameInput frame = given;
+  if (s.settings.quantity == Quantity::vorticity && frame.custom_values.empty()) {
+    const sph::Domain domain{frame.width, frame.height, frame.periodic_x, frame.periodic_y};
+    s.derived = sph::vorticity(*frame.particles, domain, frame.smoothing_length);
+    frame.custom_values = s.derived;
   }
+  s.make_current();
+  if (!s.range) s.range = s.choose_range(frame);
   if (!s.layout) {
     s.layout =
         detail::compute_layout(s.settings, s.text.get(), *s.range, frame.width / frame.height);
@@ -494,8 +531,8 @@ Image Renderer::render(const FrameInput& frame) {
   } else {
     glBindFramebuffer(GL_FRAMEBUFFER, s.colour_fbo);
     glViewport(0, 0, s.target_width, s.target_height);
-    glClearColor(background_rgb[0] / 255.0f, background_rgb[1] / 255.0f, background_rgb[2] / 255.0f,
-                 1.0f);
+    glClearColor(s.colormap->empty[0] / 255.0f, s.colormap->empty[1] / 255.0f,
+                 s.colormap->empty[2] / 255.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     s.draw_discs(frame, s.instances, projection, max_radius, false);
   }
@@ -504,6 +541,7 @@ Image Renderer::render(const FrameInput& frame) {
   Image image(s.settings.width, s.settings.height, background_rgb[0], background_rgb[1],
               background_rgb[2]);
   s.read_field(image);
+  if (s.settings.arrows) detail::draw_arrows(image, s.layout->field, frame, s.settings.arrow_cells);
   detail::draw_decorations(image, *s.layout, s.settings, s.text.get(), *s.colormap, frame.time);
   return image;
 }

@@ -4,6 +4,7 @@
 /// quantity on the pixel grid, or the particles as discs, with a colour bar and the time.
 
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -16,7 +17,8 @@
 
 namespace sph::render {
 
-/// Colour of the frame and of empty space in the field (no particle within 2h).
+/// Colour of the frame around the field. Empty space inside the field (no particle within
+/// 2h) is the colour map's Colormap::empty, which every colour of the map stands out from.
 inline constexpr Rgb8 background_rgb{20, 20, 20};
 /// Colour of wall particles (ParticleKind::wall), which never add to the field.
 inline constexpr Rgb8 wall_rgb{128, 128, 128};
@@ -37,12 +39,17 @@ enum class Quantity {
   density,   ///< rho_j from Particles::density [mass/length^2]
   speed,     ///< |v_j| [length/time]
   pressure,  ///< p_j from Particles::pressure [mass/time^2]
-  custom,    ///< FrameInput::custom_values (tests, derived fields)
+  /// omega_j = dv/dx - du/dy, the SPH curl sph::vorticity() [1/time]: signed, drawn with a
+  /// range symmetric about 0 and a diverging map; FrameInput::custom_values when given.
+  vorticity,
+  id,      ///< Particles::id, the permanent particle number [-]
+  custom,  ///< FrameInput::custom_values (tests, derived fields)
 };
 
 std::string_view to_string(Mode mode);
 std::string_view to_string(Quantity quantity);
-/// "field"/"particles"; "density"/"speed"/"pressure"/"custom"; nullopt otherwise.
+/// "field"/"particles"; "density"/"speed"/"pressure"/"vorticity"/"id"/"custom";
+/// nullopt otherwise.
 std::optional<Mode> parse_mode(std::string_view name);
 std::optional<Quantity> parse_quantity(std::string_view name);
 
@@ -56,19 +63,38 @@ struct RenderSettings {
   int height = 512;  ///< whole frame [pixels], even, in [64, 8192]
   Mode mode = Mode::field;
   Quantity quantity = Quantity::density;
-  /// Colour map name (see colormap_names()); empty: "coolwarm" (diverging, centred on
-  /// rest_density) for density, "viridis" for everything else.
+  /// Colour map name (see colormap_names()); empty: "coolwarm" (diverging) for density
+  /// (centred on rest_density) and vorticity (centred on 0), "viridis" for everything else.
   std::string colormap;
   /// Use [range_min, range_max] (finite, min < max) as the colour range; otherwise it is
-  /// chosen from the first frame rendered (see Renderer::range) and kept for the run.
+  /// chosen automatically from the first frame rendered (auto_color_range) and kept for the
+  /// run.
   bool has_range = false;
-  double range_min = 0.0;     ///< value at the bottom of the colour map [quantity's unit]
-  double range_max = 1.0;     ///< value at the top of the colour map [quantity's unit]
+  double range_min = 0.0;  ///< value at the bottom of the colour map [quantity's unit]
+  double range_max = 1.0;  ///< value at the top of the colour map [quantity's unit]
+  /// Without has_range: make the automatic range symmetric about range_centre (NaN: the
+  /// quantity's own centre, rest_density for density and 0 otherwise). A diverging map and
+  /// vorticity always get a symmetric range.
+  bool symmetric_range = false;
+  double range_centre = std::numeric_limits<double>::quiet_NaN();  ///< [quantity's unit]
+  /// Scales of the flow that bound the automatic range from below (0: unknown): the speed U
+  /// the flow reaches and the sound speed c(rho0) [length/time] (see auto_color_range).
+  double flow_speed = 0.0;
+  double sound_speed = 0.0;
   bool draw_colorbar = true;  ///< colour bar with its numeric range beside/below the field
   bool draw_time = true;      ///< "t = 0.500" above the field
   double rest_density = 1.0;  ///< rho0, the centre of a diverging density map [mass/length^2]
   /// Label of the colour bar; empty: the quantity's name ("density", "speed", ...).
   std::string label;
+  /// Units printed after the time ("t = 0.500 s") and the bar's label ("speed [m/s]");
+  /// empty: none.
+  std::string time_unit;
+  std::string value_unit;
+  /// Velocity arrows over the picture, one per cell of a coarse grid (about arrow_cells
+  /// across the field's longer side), each the SPH-interpolated velocity of its cell, the
+  /// longest one cell long. Drawn in white with a dark edge in both modes.
+  bool arrows = false;
+  int arrow_cells = 24;  ///< cells along the field's longer side, in [4, 256]
   /// Folder of the GLSL files; empty: $SPH_SHADER_DIR, else
   /// <executable dir>/../share/sph2d/shaders, else the source tree's shaders/.
   std::filesystem::path shader_dir;
@@ -79,7 +105,8 @@ struct RenderSettings {
 /// The first problem found with `settings`, as a sentence, or "" if they are good: the
 /// frame size (even, in [min_frame_size, max_frame_size]), the mode and quantity (known
 /// enumerators), the range (finite ends and span, min < max, when has_range), rest_density
-/// (positive, finite) and the colour map's name (empty or known). Needs no GL context, so a
+/// (positive, finite), the range centre (NaN or finite), the flow scales (finite, >= 0),
+/// arrow_cells and the colour map's name (empty or known). Needs no GL context, so a
 /// caller can refuse bad settings before it creates anything; Renderer's constructor throws
 /// this message as std::invalid_argument.
 std::string check_settings(const RenderSettings& settings);

@@ -42,7 +42,9 @@ constexpr std::array initial_density_choices{
     Choice<InitialDensity>{"hydrostatic", InitialDensity::hydrostatic},
 };
 constexpr std::array<std::string_view, 4> side_names{"left", "right", "bottom", "top"};
-constexpr std::array<std::string_view, 3> color_names{"density", "speed", "pressure"};
+constexpr std::array<std::string_view, 5> color_names{"density", "speed", "pressure", "vorticity",
+                                                      "id"};
+constexpr std::array<std::string_view, 2> unit_names{"none", "SI"};
 constexpr std::array<std::string_view, 2> mode_names{"field", "particles"};
 
 /// Frames per unit time and frames in all: the frame loop and its counter stay bounded.
@@ -285,32 +287,64 @@ Key gravity_key() {
   return key;
 }
 
+/// `[min, max]` into the scene, refusing a width that vanishes against the values.
+void read_fixed_range(const SceneReader& reader, OutputParams& output) {
+  const auto range = reader.pair("output.color_range");
+  output.has_color_range = true;
+  output.color_min = (*range)[0];
+  output.color_max = (*range)[1];
+  // The colour bar's ticks step through the range: a width that vanishes against the
+  // values (or is not a normal number) would make that step zero or denormal.
+  const double width = output.color_max - output.color_min;
+  const double scale = std::max(std::abs(output.color_min), std::abs(output.color_max));
+  if (!(width >= DBL_MIN && std::isfinite(width) && width > 1e-9 * scale)) {
+    reader.fail("output.color_range",
+                "needs min < max with max - min > 1e-9 max(|min|, |max|), got [" +
+                    number_text(output.color_min) + ", " + number_text(output.color_max) + "]");
+  }
+}
+
+/// `{ centre = c }`: automatic, symmetric about c.
+void read_symmetric_range(const SceneReader& reader, OutputParams& output,
+                          const toml::table& table) {
+  const toml::node* centre = table.get("centre");
+  if (table.size() != 1 || centre == nullptr) {
+    reader.fail("output.color_range", "a table must hold exactly one key, centre");
+  }
+  output.color_range_symmetric = true;
+  output.color_centre = reader.number("output.color_range.centre", 0.0);
+}
+
 Key color_range_key() {
   Key key = base("output.color_range", KeyKind::pair, "unit of color",
-                 "fixed colour range; absent: chosen from the first frame, kept for the run");
-  key.default_text = "absent";
-  key.default_in_words = true;
-  key.rule = "min < max, max - min > 1e-9 max(|min|, |max|)";
+                 "colour range, fixed for the run: \"auto\" (1st..99th percentile of the first "
+                 "frame widened by 5 %, at least the flow's predicted variation: density rho0 "
+                 "M^2 / 2, M = U / c), [min, max], or { centre = c } (auto, symmetric about c; "
+                 "vorticity is always symmetric about 0)");
+  key.default_text = "\"auto\"";
+  key.rule = "\"auto\"; [min, max] with max - min > 1e-9 max(|min|, |max|); { centre = c }";
   key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
-    const auto range = reader.pair("output.color_range");
-    if (!range) return;
+    const toml::node* node = reader.find("output.color_range");
+    if (node == nullptr) return;
     OutputParams& output = scene.output;
-    output.has_color_range = true;
-    output.color_min = (*range)[0];
-    output.color_max = (*range)[1];
-    // The colour bar's ticks step through the range: a width that vanishes against the
-    // values (or is not a normal number) would make that step zero or denormal.
-    const double width = output.color_max - output.color_min;
-    const double scale = std::max(std::abs(output.color_min), std::abs(output.color_max));
-    if (!(width >= DBL_MIN && std::isfinite(width) && width > 1e-9 * scale)) {
-      reader.fail("output.color_range",
-                  "needs min < max with max - min > 1e-9 max(|min|, |max|), got [" +
-                      number_text(output.color_min) + ", " + number_text(output.color_max) + "]");
+    if (const auto* word = node->as_string()) {
+      if (word->get() != "auto") {
+        reader.fail(
+            "output.color_range",
+            "expected \"auto\", [min, max] or { centre = c }, got \"" + shown(word->get()) + "\"");
+      }
+      output.has_color_range = false;
+      output.color_range_symmetric = false;
+      return;
     }
+    if (const auto* table = node->as_table()) return read_symmetric_range(reader, output, *table);
+    read_fixed_range(reader, output);
   };
   key.write = [](const Scene& scene) -> std::optional<std::string> {
-    if (!scene.output.has_color_range) return std::nullopt;
-    return pair_text(scene.output.color_min, scene.output.color_max);
+    const OutputParams& output = scene.output;
+    if (output.has_color_range) return pair_text(output.color_min, output.color_max);
+    if (output.color_range_symmetric) return "{ centre = " + toml_float(output.color_centre) + " }";
+    return std::nullopt;  // auto
   };
   return key;
 }
@@ -609,8 +643,9 @@ std::vector<Key> time_keys() {
 
 std::vector<Key> output_keys() {
   Key colormap = base("output.colormap", KeyKind::text, "-",
-                      "colour map: auto (coolwarm about rho0 for density, else viridis), "
-                      "viridis or coolwarm");
+                      "colour map: auto (coolwarm about rho0 for density and about 0 for "
+                      "vorticity, else viridis), viridis, cividis, inferno, magma, plasma, "
+                      "coolwarm or RdBu");
   colormap.default_text = toml_string(OutputParams{}.colormap);
   colormap.rule = "non-empty";
   colormap.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
@@ -618,6 +653,21 @@ std::vector<Key> output_keys() {
     if (scene.output.colormap.empty()) reader.fail("output.colormap", "must not be empty");
   };
   colormap.write = [](const Scene& scene) { return toml_string(scene.output.colormap); };
+  // Written only where set, so that a scene without them reads back to the same text.
+  Key units = word(
+      "output.units", [](auto& s) -> auto& { return s.output.units; }, unit_names,
+      "units on the time label and the colour bar: SI gives s, m/s, kg/m^3, Pa, 1/s");
+  units.write = [](const Scene& scene) -> std::optional<std::string> {
+    if (scene.output.units == "none") return std::nullopt;
+    return toml_string(scene.output.units);
+  };
+  Key arrows = boolean(
+      "output.arrows", [](auto& s) -> auto& { return s.output.arrows; },
+      "velocity arrows over the frames, on a grid of about 24 cells across");
+  arrows.write = [](const Scene& scene) -> std::optional<std::string> {
+    if (!scene.output.arrows) return std::nullopt;
+    return std::string("true");
+  };
   return {
       integer(
           "output.csv_every", [](auto& s) -> auto& { return s.output.csv_every; }, 1, INT_MAX,
@@ -641,6 +691,8 @@ std::vector<Key> output_keys() {
           "even and in [64, 8192]", "pixels", "frame height"),
       color_range_key(),
       colormap,
+      units,
+      arrows,
       boolean(
           "output.video", [](auto& s) -> auto& { return s.output.video; },
           "also encode the frames as a video"),

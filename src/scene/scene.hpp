@@ -25,13 +25,18 @@ struct OutputParams {
   int csv_every = 1;   ///< steps between rows of diagnostics.csv (>= 1) [steps]
   int dump_every = 0;  ///< steps between particle CSV dumps; 0 = first and final state only
   double fps = 30.0;   ///< frames per unit of simulated time, (0, 1e4] [1/time]
-  std::string color = "density";  ///< coloured quantity: density | speed | pressure
+  std::string color = "density";  ///< coloured quantity: density | speed | pressure |
+                                  ///< vorticity | id
   std::string mode = "field";     ///< field (kernel-interpolated image) | particles (splats)
   int width = 512;                ///< frame width, even, 64 .. 8192 [pixels]
   int height = 512;               ///< frame height, even, 64 .. 8192 [pixels]
-  bool has_color_range = false;   ///< true: the range below; false: chosen from the first frame
+  bool has_color_range = false;   ///< true: the range below; false: auto (render::auto_color_range)
   double color_min = 0.0;         ///< value mapped to the low end of the colormap [unit of color]
   double color_max = 1.0;         ///< value mapped to the high end (> color_min)
+  bool color_range_symmetric = false;  ///< auto, symmetric about color_centre
+  double color_centre = 0.0;           ///< centre of a symmetric range [unit of color]
+  std::string units = "none";          ///< none | SI: units on the time label and colour bar
+  bool arrows = false;                 ///< velocity arrows over the frames
   std::string colormap = "auto";  ///< colormap name for the renderer; auto: diverging about rho0
                                   ///< for density, viridis otherwise
   bool video = false;             ///< also encode the frames as a video
