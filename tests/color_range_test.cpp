@@ -165,25 +165,25 @@ TEST(AutoColorRange, HydrostaticProfileIsNotSaturated) {
 }
 
 // A flow started uniform (shear layer: U = 1, c = 10, M = 0.1) shows no density variation at
-// t = 0; the range is the predicted one, rho0 (1 +/- M^2 / 2) = [0.995, 1.005], not the
+// t = 0; the range is the predicted one, rho0 (1 +/- M^2) = [0.99, 1.01], not the
 // rho0 (1 +/- M) that drowned the flow's ~M^2 variation.
 TEST(AutoColorRange, UniformStartGetsTheFlowsMachSquaredVariation) {
   AutoRangeInput in = auto_input(Quantity::density, 1.0, 10.0);
   in.symmetric = true;
   in.centre = 1.0;
   const auto [lo, hi] = auto_color_range(std::vector<double>(100, 1.0), in);
-  EXPECT_NEAR(lo, 0.995, 1e-12);
-  EXPECT_NEAR(hi, 1.005, 1e-12);
+  EXPECT_NEAR(lo, 0.99, 1e-12);
+  EXPECT_NEAR(hi, 1.01, 1e-12);
 }
 
-// Pressure: c^2 times the density floor about the median, [100 - 0.5, 100 + 0.5] here.
+// Pressure: c^2 times the density floor about the median, [100 - 1, 100 + 1] here.
 TEST(AutoColorRange, PressureFloorIsAboutTheMedian) {
   const auto [lo, hi] =
       auto_color_range(std::vector<double>(10, 100.0), auto_input(Quantity::pressure, 1.0, 10.0));
-  EXPECT_LE(lo, 99.5);
-  EXPECT_GE(hi, 100.5);
-  EXPECT_GT(lo, 99.0);
-  EXPECT_LT(hi, 101.0);
+  EXPECT_LE(lo, 99.0);
+  EXPECT_GE(hi, 101.0);
+  EXPECT_GT(lo, 98.5);
+  EXPECT_LT(hi, 101.5);
 }
 
 // Robust: one particle of 1000 far out (a splash) does not stretch the range.

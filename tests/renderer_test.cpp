@@ -498,6 +498,23 @@ TEST(Renderer, VelocityArrowsAreAnOptionalOverlay) {
   }
 }
 
+// The closed edges of a box are drawn as grey walls just outside the field; a periodic box
+// has none.
+TEST(Renderer, ClosedEdgesAreDrawnAsWalls) {
+  const Lattice l = square_lattice(20, 20);
+  RenderSettings s;
+  Renderer closed(s), periodic(s);
+  const Image a = closed.render(input_of(l, {}, false));
+  const Image b = periodic.render(input_of(l, {}, true));
+  const PixelRect f = *closed.field_rect();
+  for (const auto& [x, y] :
+       {std::pair{f.x - 2, f.y + f.height / 2}, std::pair{f.x + f.width + 1, f.y + f.height / 3},
+        std::pair{f.x + f.width / 2, f.y - 2}, std::pair{f.x + f.width / 2, f.y + f.height + 2}}) {
+    EXPECT_EQ(max_channel_difference(a.pixel(x, y), wall_rgb), 0) << x << ", " << y;
+    EXPECT_NE(max_channel_difference(b.pixel(x, y), wall_rgb), 0) << x << ", " << y;
+  }
+}
+
 // Units: the time label and the bar's label carry them; the field is the same.
 TEST(Renderer, UnitsChangeOnlyTheLabels) {
   Lattice l = square_lattice(20, 20);

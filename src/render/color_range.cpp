@@ -145,7 +145,7 @@ std::pair<double, double> auto_color_range(std::vector<double> values, const Aut
   const double median = quantile(values, 0.5);
   // The flow's predicted variation (half-width), where its scales are known.
   const double mach = in.sound_speed > 0.0 ? in.flow_speed / in.sound_speed : 0.0;
-  const double density_half = 0.5 * in.rest_density * mach * mach;
+  const double density_half = in.rest_density * mach * mach;
   double centre = in.centre;
   if (!std::isfinite(centre)) {
     centre = q == Quantity::density ? in.rest_density : q == Quantity::pressure ? median : 0.0;

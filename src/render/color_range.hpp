@@ -2,7 +2,7 @@
 /// \file color_range.hpp
 /// The choice of a frame's colour range. `auto` (the default): robust percentiles of the
 /// first frame's fluid values, widened to at least the variation the flow's scales predict
-/// (density ~ rho0 M^2 / 2 with M = U / c), rounded to read cleanly and kept for the whole
+/// (density ~ rho0 M^2 with M = U / c), rounded to read cleanly and kept for the whole
 /// run, so frames compare. An explicit [lo, hi] is used as it is.
 
 #include <cstddef>
@@ -62,7 +62,8 @@ struct AutoRangeInput {
 ///   and custom), widened by 5 % of their span each way, so that a linear profile (a fluid
 ///   started hydrostatic) is not saturated at t = 0 and a few outliers do not stretch it;
 /// - widened to the flow's predicted variation where the frame shows less (a flow started
-///   uniform): density rho0 M^2 / 2 either side (Bernoulli, M = U / c), pressure c^2 times
+///   uniform): density rho0 M^2 either side (M = U / c: Bernoulli's rho0 M^2 / 2, doubled for
+///   the noise a particle method adds as it runs), pressure c^2 times
 ///   that about the median, speed up to 1.1 U, vorticity +/- 2 U / box_size;
 /// - symmetric about the centre when asked (vorticity and diverging density always are);
 /// - ends rounded outward as rounded_color_range does. Always finite with min < max.

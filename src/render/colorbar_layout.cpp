@@ -280,4 +280,17 @@ void draw_decorations(Image& image, const FrameLayout& l, const RenderSettings& 
   text->draw(image, std::max(0, name_x), baseline, settings.label, text_rgb);
 }
 
+void draw_closed_edges(Image& image, const PixelRect& f, bool periodic_x, bool periodic_y,
+                       int thickness) {
+  const int t = thickness;
+  if (!periodic_x) {
+    fill_rect(image, f.x - t, f.y - t, t, f.height + 2 * t, wall_rgb);
+    fill_rect(image, f.x + f.width, f.y - t, t, f.height + 2 * t, wall_rgb);
+  }
+  if (!periodic_y) {
+    fill_rect(image, f.x - t, f.y - t, f.width + 2 * t, t, wall_rgb);
+    fill_rect(image, f.x - t, f.y + f.height, f.width + 2 * t, t, wall_rgb);
+  }
+}
+
 }  // namespace sph::render::detail

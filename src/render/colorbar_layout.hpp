@@ -61,4 +61,9 @@ FrameLayout compute_layout(const RenderSettings& settings, const TextRasterizer*
 void draw_decorations(Image& image, const FrameLayout& layout, const RenderSettings& settings,
                       const TextRasterizer* text, const Colormap& colormap, double time);
 
+/// The box's closed edges (those of an axis that is not periodic: the walls hold the fluid
+/// there) as wall_rgb bands of `thickness` pixels just outside the field, over its outline.
+void draw_closed_edges(Image& image, const PixelRect& field, bool periodic_x, bool periodic_y,
+                       int thickness);
+
 }  // namespace sph::render::detail

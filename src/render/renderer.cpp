@@ -206,8 +206,11 @@ Renderer::Impl::Impl(const RenderSettings& s) : settings(s) {
   if (!settings.value_unit.empty()) settings.label += " [" + settings.value_unit + "]";
   if (s.has_range) range = std::pair{s.range_min, s.range_max};
   if (s.draw_colorbar || s.draw_time) {
-    const int font_px =
-        std::clamp(static_cast<int>(std::lround(std::min(s.width, s.height) / 30.0)), 10, 48);
+    // A thirtieth of the shorter side, and no less than a sixtieth of the longer, so that a
+    // thin frame (a 5:1 box) keeps labels as readable as a square frame of its width's half.
+    const double size =
+        std::max(std::min(s.width, s.height) / 30.0, std::max(s.width, s.height) / 60.0);
+    const int font_px = std::clamp(static_cast<int>(std::lround(size)), 10, 48);
     text = std::make_unique<detail::TextRasterizer>(
         s.font.empty() ? detail::default_font_path() : s.font, font_px);
   }
@@ -543,6 +546,8 @@ Image Renderer::render(const FrameInput& given) {
   s.read_field(image);
   if (s.settings.arrows) detail::draw_arrows(image, s.layout->field, frame, s.settings.arrow_cells);
   detail::draw_decorations(image, *s.layout, s.settings, s.text.get(), *s.colormap, frame.time);
+  // Thick enough to see, thin enough for the margin beside the field (at least 4 px).
+  detail::draw_closed_edges(image, s.layout->field, frame.periodic_x, frame.periodic_y, 3);
   return image;
 }
 

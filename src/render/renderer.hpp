@@ -118,8 +118,10 @@ struct FrameInput {
   double height = 1.0;                        ///< box size along y [length]
   double smoothing_length = 0.026;            ///< h [length]; the kernel's support is 2h
   double time = 0.0;                          ///< simulated time, printed as "t = 0.500"
-  bool periodic_x = true;  ///< particles within 2h of the x edges also splat across them
-  bool periodic_y = true;  ///< the same along y
+  /// Particles within 2h of the x edges also splat across them; false: the box is closed
+  /// along x, its left and right edges drawn as grey (wall_rgb) bands outside the field.
+  bool periodic_x = true;
+  bool periodic_y = true;  ///< the same along y (bottom and top edges)
   /// Per-particle values for Quantity::custom (size == particles->size()); else unused.
   std::span<const double> custom_values;
 };

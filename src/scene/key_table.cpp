@@ -287,6 +287,14 @@ Key gravity_key() {
   return key;
 }
 
+/// True when an override (--set output.color, --color) changed the coloured quantity and
+/// left `key` alone: the file's range or map was chosen for the file's quantity (dam_break's
+/// speed range [0, 3] painted its density frames solid), so it gives way to auto.
+bool recoloured(const SceneReader& reader, std::string_view key) {
+  const auto overridden = [&](std::string_view k) { return reader.where(k).starts_with("--set "); };
+  return overridden("output.color") && !overridden(key);
+}
+
 /// `[min, max]` into the scene, refusing a width that vanishes against the values.
 void read_fixed_range(const SceneReader& reader, OutputParams& output) {
   const auto range = reader.pair("output.color_range");
@@ -316,16 +324,18 @@ void read_symmetric_range(const SceneReader& reader, OutputParams& output,
 }
 
 Key color_range_key() {
-  Key key = base("output.color_range", KeyKind::pair, "unit of color",
-                 "colour range, fixed for the run: \"auto\" (1st..99th percentile of the first "
-                 "frame widened by 5 %, at least the flow's predicted variation: density rho0 "
-                 "M^2 / 2, M = U / c), [min, max], or { centre = c } (auto, symmetric about c; "
-                 "vorticity is always symmetric about 0)");
+  Key key = base(
+      "output.color_range", KeyKind::pair, "unit of color",
+      "colour range, fixed for the run (a --color or --set output.color without "
+      "it makes it auto, as it does output.colormap): \"auto\" (1st..99th percentile of the first "
+      "frame widened by 5 %, at least the flow's predicted variation: density rho0 "
+      "M^2, M = U / c), [min, max], or { centre = c } (auto, symmetric about c; "
+      "vorticity is always symmetric about 0)");
   key.default_text = "\"auto\"";
   key.rule = "\"auto\"; [min, max] with max - min > 1e-9 max(|min|, |max|); { centre = c }";
   key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
     const toml::node* node = reader.find("output.color_range");
-    if (node == nullptr) return;
+    if (node == nullptr || recoloured(reader, "output.color_range")) return;
     OutputParams& output = scene.output;
     if (const auto* word = node->as_string()) {
       if (word->get() != "auto") {
@@ -649,6 +659,7 @@ std::vector<Key> output_keys() {
   colormap.default_text = toml_string(OutputParams{}.colormap);
   colormap.rule = "non-empty";
   colormap.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
+    if (recoloured(reader, "output.colormap")) return;  // "auto"
     scene.output.colormap = reader.text("output.colormap", scene.output.colormap);
     if (scene.output.colormap.empty()) reader.fail("output.colormap", "must not be empty");
   };
