@@ -176,14 +176,14 @@ TEST(AutoColorRange, UniformStartGetsTheFlowsMachSquaredVariation) {
   EXPECT_NEAR(hi, 1.01, 1e-12);
 }
 
-// Pressure: c^2 times the density floor about the median, [100 - 1, 100 + 1] here.
+// Pressure: the dynamic pressure rho0 U^2 / 2 about the median, [100 - 0.5, 100 + 0.5] here.
 TEST(AutoColorRange, PressureFloorIsAboutTheMedian) {
   const auto [lo, hi] =
       auto_color_range(std::vector<double>(10, 100.0), auto_input(Quantity::pressure, 1.0, 10.0));
-  EXPECT_LE(lo, 99.0);
-  EXPECT_GE(hi, 101.0);
-  EXPECT_GT(lo, 98.5);
-  EXPECT_LT(hi, 101.5);
+  EXPECT_LE(lo, 99.5);
+  EXPECT_GE(hi, 100.5);
+  EXPECT_GT(lo, 99.0);
+  EXPECT_LT(hi, 101.0);
 }
 
 // Robust: one particle of 1000 far out (a splash) does not stretch the range.

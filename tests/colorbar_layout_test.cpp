@@ -215,5 +215,25 @@ TEST(ColorbarTicks, EndsShareOnePrecisionWithoutInteriorTicks) {
             (std::vector<std::string>{"0.99", "1.01"}));
 }
 
+// Below the field the labels never overlap, however many decimals the round values need
+// (a 5:1 box with the range 1 -/+ 1e-4: "0.999925" is wider than the ends' "0.9999").
+TEST(FrameLayout, LabelsBelowTheBarDoNotOverlap) {
+  RenderSettings s;
+  s.width = 1000;
+  s.height = 300;
+  const TextRasterizer text = labels_font(17);
+  for (const auto& range :
+       {std::pair{0.9999, 1.0001}, std::pair{0.0, 1.0}, std::pair{-12345.7, 98765.4}}) {
+    const FrameLayout l = compute_layout(s, &text, range, 5.0);
+    ASSERT_FALSE(l.bar_beside);
+    ASSERT_GE(l.ticks.size(), 2u);
+    for (std::size_t k = 1; k < l.ticks.size(); ++k) {
+      const double gap = (l.ticks[k].t - l.ticks[k - 1].t) * l.bar.width;
+      const double need = 0.5 * (text.width(l.ticks[k].label) + text.width(l.ticks[k - 1].label));
+      EXPECT_GT(gap, need) << l.ticks[k - 1].label << " | " << l.ticks[k].label;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sph::render::detail

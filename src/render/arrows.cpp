@@ -68,6 +68,9 @@ std::vector<Arrow> velocity_arrows(const FrameInput& frame, int cells_long, doub
 }
 
 void draw_arrows(Image& image, const PixelRect& field, const FrameInput& frame, int cells_long) {
+  // No cell under 16 pixels: smaller arrows would be a texture, not arrows.
+  const int longest_px = std::max(field.width, field.height);
+  cells_long = std::clamp(longest_px / 16, 4, std::max(cells_long, 4));
   double cell = 0.0;
   const std::vector<Arrow> arrows = velocity_arrows(frame, cells_long, cell);
   double longest = 0.0;

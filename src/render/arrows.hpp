@@ -22,7 +22,8 @@ struct Arrow {
 /// cells without fluid get none. Returns the cell side through `cell` [length].
 std::vector<Arrow> velocity_arrows(const FrameInput& frame, int cells_long, double& cell);
 
-/// Draws the arrows into the field rectangle `field` of `image`: the longest one 0.9 cell
+/// Draws the arrows into the field rectangle `field` of `image`, on cells no smaller than 16
+/// pixels (fewer than `cells_long` where the field is small): the longest one 0.9 cell
 /// long (shorter ones in proportion; none shorter than 1.5 pixels), white with a dark
 /// outline, each with a head of a third of its length.
 void draw_arrows(Image& image, const PixelRect& field, const FrameInput& frame, int cells_long);

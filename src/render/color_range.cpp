@@ -152,7 +152,8 @@ std::pair<double, double> auto_color_range(std::vector<double> values, const Aut
   }
   double floor_half = 0.0;  // about `centre` when symmetric, about the median otherwise
   if (q == Quantity::density) floor_half = density_half;
-  if (q == Quantity::pressure) floor_half = in.sound_speed * in.sound_speed * density_half;
+  // Bernoulli's dynamic pressure rho0 U^2 / 2 (= c^2 rho0 M^2 / 2).
+  if (q == Quantity::pressure) floor_half = 0.5 * in.sound_speed * in.sound_speed * density_half;
   if (q == Quantity::vorticity) floor_half = 2.0 * in.flow_speed / in.box_size;
   if (q == Quantity::speed) hi = std::max(hi, 1.1 * in.flow_speed);
   if (in.symmetric || q == Quantity::vorticity) {

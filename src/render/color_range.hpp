@@ -63,7 +63,7 @@ struct AutoRangeInput {
 ///   started hydrostatic) is not saturated at t = 0 and a few outliers do not stretch it;
 /// - widened to the flow's predicted variation where the frame shows less (a flow started
 ///   uniform): density rho0 M^2 either side (M = U / c: Bernoulli's rho0 M^2 / 2, doubled for
-///   the noise a particle method adds as it runs), pressure c^2 times
+///   the noise a particle method adds as it runs), pressure the dynamic pressure rho0 U^2 / 2
 ///   that about the median, speed up to 1.1 U, vorticity +/- 2 U / box_size;
 /// - symmetric about the centre when asked (vorticity and diverging density always are);
 /// - ends rounded outward as rounded_color_range does. Always finite with min < max.

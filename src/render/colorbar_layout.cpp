@@ -128,11 +128,19 @@ FrameLayout layout_below(const FrameLayout& base, const Spacing& s, const TextRa
   below.field.y = s.top + (H - s.top - panel_h - below.field.height) / 2;
   below.bar = {below.field.x, below.field.y + below.field.height + s.margin, below.field.width,
                s.bar_thickness};
-  const int widest = std::max(text.width(format_end(lo)), text.width(format_end(hi)));
-  const int slot = widest + 2 * s.line;
-  const int below_labels = std::clamp(below.field.width / std::max(slot, 1) - 2, 0, 6);
-  below.ticks = colorbar_ticks(lo, hi, below_labels,
-                               static_cast<double>(slot) / std::max(below.field.width, 1));
+  // As many labels as fit side by side with a gap of two lines: measured on the labels
+  // themselves (round values can carry more decimals than the ends).
+  const int width = std::max(below.field.width, 1);
+  for (int labels = 6; labels >= 0; --labels) {
+    int widest = std::max(text.width(format_end(lo)), text.width(format_end(hi)));
+    below.ticks = colorbar_ticks(lo, hi, labels, 0.0);
+    for (const auto& tick : below.ticks)
+      widest = std::max(widest, text.width(tick.label));
+    const int slot = widest + 2 * s.line;
+    if (static_cast<int>(below.ticks.size()) * slot > width && labels > 0) continue;
+    below.ticks = colorbar_ticks(lo, hi, labels, static_cast<double>(slot) / width);
+    break;
+  }
   return below;
 }
 

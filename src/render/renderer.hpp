@@ -91,8 +91,8 @@ struct RenderSettings {
   std::string time_unit;
   std::string value_unit;
   /// Velocity arrows over the picture, one per cell of a coarse grid (about arrow_cells
-  /// across the field's longer side), each the SPH-interpolated velocity of its cell, the
-  /// longest one cell long. Drawn in white with a dark edge in both modes.
+  /// across the field's longer side, no cell under 16 pixels), each the mean velocity of the
+  /// fluid in its cell, the longest 0.9 cell long. Drawn in white with a dark edge in both modes.
   bool arrows = false;
   int arrow_cells = 24;  ///< cells along the field's longer side, in [4, 256]
   /// Folder of the GLSL files; empty: $SPH_SHADER_DIR, else
