@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "render_lattice.hpp"
@@ -174,6 +175,31 @@ TEST(AutoColorRange, UniformStartGetsTheFlowsMachSquaredVariation) {
   const auto [lo, hi] = auto_color_range(std::vector<double>(100, 1.0), in);
   EXPECT_NEAR(lo, 0.99, 1e-12);
   EXPECT_NEAR(hi, 1.01, 1e-12);
+}
+
+// A compressive start (the standing wave u = U sin(2 pi x), M = 0.01) swings the density by
+// rho0 M: the floor follows the compressive fraction, and the lattice's fraction is ~1.
+TEST(AutoColorRange, AcousticStartGetsRhoZeroM) {
+  AutoRangeInput in = auto_input(Quantity::density, 0.01, 1.0);
+  in.symmetric = true;
+  in.centre = 1.0;
+  in.compressive = 1.0;
+  const auto [lo, hi] = auto_color_range(std::vector<double>(100, 1.0), in);
+  EXPECT_NEAR(lo, 0.99, 1e-12);
+  EXPECT_NEAR(hi, 1.01, 1e-12);
+  testing::Lattice l = testing::square_lattice(32, 8, 1.0, 0.25);
+  for (std::size_t i = 0; i < l.particles.size(); ++i)
+    l.particles.vx[i] = 0.01 * std::sin(2.0 * std::numbers::pi * l.particles.x[i]);
+  FrameInput frame;
+  frame.particles = &l.particles;
+  frame.width = l.width;
+  frame.height = l.height;
+  frame.smoothing_length = l.smoothing_length;
+  EXPECT_GT(compressive_fraction(frame), 0.99);
+  for (std::size_t i = 0; i < l.particles.size(); ++i) {  // a shear: no divergence
+    l.particles.vx[i] = 0.01 * std::sin(2.0 * std::numbers::pi * l.particles.y[i] / 0.25);
+  }
+  EXPECT_LT(compressive_fraction(frame), 0.01);
 }
 
 // Pressure: the dynamic pressure rho0 U^2 / 2 about the median, [100 - 0.5, 100 + 0.5] here.

@@ -63,6 +63,32 @@ TEST(Vorticity, PeriodicShearMatchesTheAnalyticCurl) {
   }
 }
 
+// Oracle: v = (x, y) has divergence 2 and no vorticity; the standing wave u = U sin(2 pi x)
+// has divergence 2 pi U cos(2 pi x) (within 2 % of the amplitude, as the shear's curl).
+TEST(Vorticity, DivergenceOfAnExpansionAndOfAWave) {
+  Particles p = unit_lattice(40);
+  const double h = 1.3 / 40;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.vx[i] = p.x[i];
+    p.vy[i] = p.y[i];
+  }
+  const Domain closed{1.0, 1.0, false, false};
+  const std::vector<double> d = divergence(p, closed, h);
+  const std::vector<double> w = vorticity(p, closed, h);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (std::min({p.x[i], p.y[i], 1.0 - p.x[i], 1.0 - p.y[i]}) <= 2.0 * h) continue;
+    EXPECT_NEAR(d[i], 2.0, 0.04) << "particle " << i;
+    EXPECT_NEAR(w[i], 0.0, 1e-12) << "particle " << i;
+  }
+  Particles wave = unit_lattice(32);
+  const double k = 2.0 * std::numbers::pi, u0 = 0.01;
+  for (std::size_t i = 0; i < wave.size(); ++i)
+    wave.vx[i] = u0 * std::sin(k * wave.x[i]);
+  const std::vector<double> dw = divergence(wave, Domain{1.0, 1.0, true, true}, 1.0 / 32);
+  for (std::size_t i = 0; i < wave.size(); ++i)
+    EXPECT_NEAR(dw[i], k * u0 * std::cos(k * wave.x[i]), 0.02 * k * u0) << "particle " << i;
+}
+
 // Wall particles get 0 and do not enter the sums: a wall moving fast changes nothing.
 TEST(Vorticity, WallsAreSkipped) {
   Particles p = unit_lattice(20);

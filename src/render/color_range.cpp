@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sph/eos.hpp"
+#include "sph/vorticity.hpp"
 
 namespace sph::render {
 
@@ -46,6 +47,20 @@ void set_flow_scales(RenderSettings& settings, const sph::FluidParams& fluid,
   const double sound = std::sqrt(eos.sound_speed_squared(fluid.rest_density));
   settings.flow_speed = std::isfinite(speed) ? speed : 0.0;
   settings.sound_speed = std::isfinite(sound) ? sound : 0.0;
+}
+
+double compressive_fraction(const FrameInput& frame) {
+  const sph::Domain domain{frame.width, frame.height, frame.periodic_x, frame.periodic_y};
+  const Particles& p = *frame.particles;
+  const std::vector<double> div = sph::divergence(p, domain, frame.smoothing_length);
+  const std::vector<double> curl = sph::vorticity(p, domain, frame.smoothing_length);
+  double sd = 0.0, sc = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!std::isfinite(div[i]) || !std::isfinite(curl[i])) continue;
+    sd += div[i] * div[i];
+    sc += curl[i] * curl[i];
+  }
+  return sd + sc > 0.0 ? std::sqrt(sd / (sd + sc)) : 0.0;
 }
 
 std::string si_unit(Quantity quantity) {
@@ -145,7 +160,8 @@ std::pair<double, double> auto_color_range(std::vector<double> values, const Aut
   const double median = quantile(values, 0.5);
   // The flow's predicted variation (half-width), where its scales are known.
   const double mach = in.sound_speed > 0.0 ? in.flow_speed / in.sound_speed : 0.0;
-  const double density_half = in.rest_density * mach * mach;
+  const double density_half =
+      in.rest_density * std::max(mach * mach, std::clamp(in.compressive, 0.0, 1.0) * mach);
   double centre = in.centre;
   if (!std::isfinite(centre)) {
     centre = q == Quantity::density ? in.rest_density : q == Quantity::pressure ? median : 0.0;

@@ -55,6 +55,10 @@ struct AutoRangeInput {
   double flow_speed = 0.0;    ///< U, the speed the flow reaches; 0: unknown [length/time]
   double sound_speed = 0.0;   ///< c(rho0); 0: unknown [length/time]
   double box_size = 1.0;      ///< the box's shorter side [length]
+  /// How compressive the first frame's velocity field is, in [0, 1]: the RMS divergence
+  /// over the RMS of divergence and vorticity together (compressive_fraction). A compressive
+  /// start (a sound wave) swings the density by about rho0 M, not rho0 M^2.
+  double compressive = 0.0;
 };
 
 /// The automatic colour range of a run from its first frame's finite fluid values:
@@ -62,13 +66,12 @@ struct AutoRangeInput {
 ///   and custom), widened by 5 % of their span each way, so that a linear profile (a fluid
 ///   started hydrostatic) is not saturated at t = 0 and a few outliers do not stretch it;
 /// - widened to the flow's predicted variation where the frame shows less (a flow started
-///   uniform): density rho0 M^2 either side (M = U / c: Bernoulli's rho0 M^2 / 2, doubled for
-///   the noise a particle method adds as it runs), pressure the dynamic pressure rho0 U^2 / 2
+///   uniform): density rho0 max(M^2, compressive M) either side (M = U / c: Bernoulli's
+///   rho0 M^2 / 2, doubled for the noise a particle method adds as it runs; an acoustic
+///   start's rho0 M), pressure the dynamic pressure rho0 U^2 / 2
 ///   that about the median, speed up to 1.1 U, vorticity +/- 2 U / box_size;
 /// - symmetric about the centre when asked (vorticity and diverging density always are);
 /// - ends rounded outward as rounded_color_range does. Always finite with min < max.
-/// Acoustic waves (density ~ rho0 M) started from a uniform state outgrow it: give such
-/// scenes an explicit range.
 std::pair<double, double> auto_color_range(std::vector<double> values, const AutoRangeInput& in);
 
 /// Fills settings.flow_speed and sound_speed for auto_color_range: U = max(the initial
@@ -78,6 +81,10 @@ void set_flow_scales(RenderSettings& settings, const sph::FluidParams& fluid,
 
 /// The SI unit of a quantity's values: "kg/m^3", "m/s", "Pa", "1/s"; "" for id and custom.
 std::string si_unit(Quantity quantity);
+
+/// AutoRangeInput::compressive of a frame: sqrt(sum div^2 / (sum div^2 + sum omega^2)) over
+/// its fluid particles (sph::divergence, sph::vorticity); 0 for a fluid at rest.
+double compressive_fraction(const FrameInput& frame);
 
 /// The finite values A_i of the frame's fluid particles (walls skipped), in index order.
 std::vector<double> fluid_values(const FrameInput& frame, Quantity quantity);

@@ -498,6 +498,10 @@ std::pair<double, double> Renderer::Impl::choose_range(const FrameInput& frame) 
   in.flow_speed = settings.flow_speed;
   in.sound_speed = settings.sound_speed;
   in.box_size = std::min(frame.width, frame.height);
+  const Quantity q = settings.quantity;
+  if ((q == Quantity::density || q == Quantity::pressure) && settings.flow_speed > 0.0) {
+    in.compressive = compressive_fraction(frame);
+  }
   return auto_color_range(fluid_values(frame, settings.quantity), in);
 }
 

@@ -8,11 +8,16 @@
 
 namespace sph {
 
-std::vector<double> vorticity(const Particles& p, const Domain& domain, double smoothing_length) {
+namespace {
+
+/// sum_j (m_j / rho_j) F(r_ij) term(i, j, dx, dy) over the fluid neighbours j within 2h of
+/// each fluid particle i, (dx, dy) = r_i - r_j (minimum image); 0 for walls.
+template <class Term>
+std::vector<double> gradient_sum(const Particles& p, const Domain& domain, double h, Term term) {
   const std::size_t n = p.size();
-  std::vector<double> omega(n, 0.0);
-  if (n == 0) return omega;
-  const CubicSpline kernel(smoothing_length);
+  std::vector<double> out(n, 0.0);
+  if (n == 0) return out;
+  const CubicSpline kernel(h);
   const double support = kernel.support_radius();
   NeighborGrid grid(domain, support, 1);
   grid.build(p.x.data(), p.y.data(), n);
@@ -31,13 +36,28 @@ std::vector<double> vorticity(const Particles& p, const Domain& domain, double s
       if (domain.periodic_y) dy = min_image(dy, domain.height, hh);
       const double r = std::hypot(dx, dy);
       if (r >= support) return;
-      // grad_i W_ij = F(r) (r_i - r_j); (v_ij x grad_i W_ij)_z = F (u_ij dy - v_ij dx).
-      const double f = kernel.gradient_factor(r) * p.mass[j] / p.density[j];
-      sum += f * ((p.vx[i] - p.vx[j]) * dy - (p.vy[i] - p.vy[j]) * dx);
+      sum += kernel.gradient_factor(r) * p.mass[j] / p.density[j] * term(i, j, dx, dy);
     });
-    omega[i] = sum;
+    out[i] = sum;
   }
-  return omega;
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> vorticity(const Particles& p, const Domain& domain, double smoothing_length) {
+  // grad_i W_ij = F(r) (r_i - r_j); (v_ij x grad_i W_ij)_z = F (u_ij dy - v_ij dx).
+  return gradient_sum(p, domain, smoothing_length,
+                      [&p](std::size_t i, std::size_t j, double dx, double dy) {
+                        return (p.vx[i] - p.vx[j]) * dy - (p.vy[i] - p.vy[j]) * dx;
+                      });
+}
+
+std::vector<double> divergence(const Particles& p, const Domain& domain, double smoothing_length) {
+  return gradient_sum(p, domain, smoothing_length,
+                      [&p](std::size_t i, std::size_t j, double dx, double dy) {
+                        return -((p.vx[i] - p.vx[j]) * dx + (p.vy[i] - p.vy[j]) * dy);
+                      });
 }
 
 }  // namespace sph

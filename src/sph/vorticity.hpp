@@ -1,7 +1,8 @@
 #pragma once
 /// \file vorticity.hpp
-/// The SPH estimate of the vorticity omega = dv/dx - du/dy (the z component of curl v) at
-/// every particle, for pictures and diagnostics; the equations of motion do not use it.
+/// The SPH estimates of the vorticity omega = dv/dx - du/dy (the z component of curl v) and
+/// of the divergence du/dx + dv/dy at every particle, for pictures and diagnostics; the
+/// equations of motion use neither.
 
 #include <vector>
 
@@ -20,5 +21,10 @@ namespace sph {
 /// O(N) with a neighbour grid of cells 2h wide.
 std::vector<double> vorticity(const Particles& particles, const Domain& domain,
                               double smoothing_length);
+
+/// (div v)_i = -sum_j (m_j / rho_j) v_ij . grad_i W_ij over the same neighbours (Monaghan
+/// 1992 section 2.3), so that v = (x, y) gives 2 in the bulk [1/time]. Walls get 0.
+std::vector<double> divergence(const Particles& particles, const Domain& domain,
+                               double smoothing_length);
 
 }  // namespace sph
