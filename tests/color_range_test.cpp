@@ -246,6 +246,9 @@ TEST(AutoColorRange, SymmetricAboutAGivenCentreAndPlainExtremes) {
   const auto [lo, hi] = auto_color_range({1.5, 2.0, 3.0}, in);
   EXPECT_DOUBLE_EQ(lo + hi, 4.0);
   EXPECT_GE(hi, 3.0);
+  const auto dye = auto_color_range({0.0, 0.0, 1.0}, auto_input(Quantity::dye));
+  EXPECT_DOUBLE_EQ(dye.first, 0.0);
+  EXPECT_DOUBLE_EQ(dye.second, 1.0);
   const auto ids = auto_color_range(linear_values(0.0, 99.0, 100), auto_input(Quantity::id));
   EXPECT_DOUBLE_EQ(ids.first, 0.0);
   EXPECT_DOUBLE_EQ(ids.second, 99.0);

@@ -104,6 +104,7 @@ void expect_same_scene(const Scene& a, const Scene& b) {
   }
   EXPECT_EQ(a.output.units, b.output.units);
   EXPECT_EQ(a.output.arrows, b.output.arrows);
+  EXPECT_EQ(a.output.dye, b.output.dye);
   EXPECT_EQ(a.output.colormap, b.output.colormap);
   EXPECT_EQ(a.output.video, b.output.video);
   EXPECT_EQ(a.output.video_name, b.output.video_name);
@@ -371,6 +372,26 @@ TEST(Overrides, ColorRangeAutoAndSymmetric) {
   // Defaults write nothing new: a scene without them reads back to the same text.
   EXPECT_EQ(to_toml(automatic).find("units"), std::string::npos);
   EXPECT_EQ(to_toml(automatic).find("arrows"), std::string::npos);
+}
+
+// output.dye: evaluated at each fluid particle's starting place (walls stay 0), refused
+// where it does not compile, named by its key; absent, every dye is 0.
+TEST(MakeParticles, DyeIsTheExpressionAtTheStart) {
+  Scene scene = sph::scene::load_scene(scene_path("dam_break"), {"output.dye=y > 0.1"});
+  const sph::Particles p = sph::scene::make_particles(scene);
+  ASSERT_EQ(p.dye.size(), p.size());
+  int ones = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool fluid = p.kind[i] == sph::ParticleKind::fluid;
+    EXPECT_EQ(p.dye[i], fluid && p.y[i] > 0.1 ? 1.0 : 0.0) << i;
+    ones += p.dye[i] == 1.0 ? 1 : 0;
+  }
+  EXPECT_GT(ones, 1000);
+  Scene plain = sph::scene::load_scene(scene_path("taylor_green"));
+  for (double d : sph::scene::make_particles(plain).dye)
+    EXPECT_EQ(d, 0.0);
+  const std::string message = load_error(scene_path("taylor_green"), {"output.dye=sin(x"});
+  EXPECT_NE(message.find("output.dye"), std::string::npos) << message;
 }
 
 TEST(Overrides, LastOneWins) {

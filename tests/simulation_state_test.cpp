@@ -146,7 +146,7 @@ TEST(SimulationState, ParticleFieldsListEveryArrayOnce) {
   for_each_particle_field([&](const auto& field) {
     if (field.evaluation == FieldEvaluation::keeps) kept.append(field.name).append(" ");
   });
-  EXPECT_EQ(kept, "x y vx vy mass kind id ");
+  EXPECT_EQ(kept, "x y vx vy mass kind id dye ");
 }
 
 }  // namespace

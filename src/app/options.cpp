@@ -97,7 +97,7 @@ void declare_options(Table& t) {
         true);
   flag(t, "--no-render", "write no frames (the CSV, dumps and run.json only)", true);
   value(t, "--color", "Q",
-        "colour frames by density | speed | pressure | vorticity | id\n(output.color)", true);
+        "colour frames by density | speed | pressure | vorticity | dye | id\n(output.color)", true);
   value(t, "--color-range", "LO,HI",
         "colour range LO,HI or auto (output.color_range; default auto:\nfrom the first frame)",
         true);

@@ -34,7 +34,7 @@
 namespace sph::io {
 
 /// 2: no reorder interval; 3: the scene's hash, arrays in kParticleFields order (kind, id)
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 inline constexpr std::size_t kCheckpointHeaderSize = 32;
 
 /// How far the run's outputs had got when the checkpoint was taken; a resume keeps what

@@ -73,6 +73,7 @@ std::string si_unit(Quantity quantity) {
       return "Pa";
     case Quantity::vorticity:
       return "1/s";
+    case Quantity::dye:
     case Quantity::id:
     case Quantity::custom:
       return "";
@@ -91,6 +92,8 @@ double drawn_value(const FrameInput& frame, Quantity quantity, std::size_t i) {
       return p.pressure[i];
     case Quantity::id:
       return static_cast<double>(p.id[i]);
+    case Quantity::dye:
+      return p.dye[i];
     case Quantity::vorticity:
     case Quantity::custom:
       return frame.custom_values[i];
@@ -147,7 +150,7 @@ std::pair<double, double> symmetric_about(double centre, double half) {
 
 std::pair<double, double> auto_color_range(std::vector<double> values, const AutoRangeInput& in) {
   const Quantity q = in.quantity;
-  const bool robust = q != Quantity::id && q != Quantity::custom;
+  const bool robust = q != Quantity::id && q != Quantity::dye && q != Quantity::custom;
   std::sort(values.begin(), values.end());
   if (values.empty()) values.push_back(std::isfinite(in.centre) ? in.centre : 0.0);
   double lo = quantile(values, robust ? 0.01 : 0.0);

@@ -62,8 +62,8 @@ struct AutoRangeInput {
 };
 
 /// The automatic colour range of a run from its first frame's finite fluid values:
-/// - the 1st and 99th percentiles (density, speed, pressure, vorticity; min and max for id
-///   and custom), widened by 5 % of their span each way, so that a linear profile (a fluid
+/// - the 1st and 99th percentiles (density, speed, pressure, vorticity; min and max for id,
+///   dye and custom), widened by 5 % of their span each way, so that a linear profile (a fluid
 ///   started hydrostatic) is not saturated at t = 0 and a few outliers do not stretch it;
 /// - widened to the flow's predicted variation where the frame shows less (a flow started
 ///   uniform): density rho0 max(M^2, compressive M) either side (M = U / c: Bernoulli's

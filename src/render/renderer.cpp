@@ -48,6 +48,7 @@ void check_frame(const FrameInput& frame, Quantity quantity) {
        (p.vx.size() != n || p.vy.size() != n)) ||
       (quantity == Quantity::pressure && p.pressure.size() != n) ||
       (quantity == Quantity::id && p.id.size() != n) ||
+      (quantity == Quantity::dye && p.dye.size() != n) ||
       (quantity == Quantity::vorticity && !frame.custom_values.empty() &&
        frame.custom_values.size() != n) ||
       (quantity == Quantity::custom && frame.custom_values.size() != n)) {
@@ -80,6 +81,8 @@ std::string_view to_string(Quantity quantity) {
       return "pressure";
     case Quantity::vorticity:
       return "vorticity";
+    case Quantity::dye:
+      return "dye";
     case Quantity::id:
       return "id";
     case Quantity::custom:
@@ -96,7 +99,7 @@ std::optional<Mode> parse_mode(std::string_view name) {
 
 std::optional<Quantity> parse_quantity(std::string_view name) {
   for (Quantity q : {Quantity::density, Quantity::speed, Quantity::pressure, Quantity::vorticity,
-                     Quantity::id, Quantity::custom}) {
+                     Quantity::dye, Quantity::id, Quantity::custom}) {
     if (to_string(q) == name) return q;
   }
   return std::nullopt;

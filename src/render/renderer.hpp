@@ -42,13 +42,14 @@ enum class Quantity {
   /// omega_j = dv/dx - du/dy, the SPH curl sph::vorticity() [1/time]: signed, drawn with a
   /// range symmetric about 0 and a diverging map; FrameInput::custom_values when given.
   vorticity,
+  dye,     ///< Particles::dye, the scene's dye(x, y) at t = 0, carried by the particle [-]
   id,      ///< Particles::id, the permanent particle number [-]
   custom,  ///< FrameInput::custom_values (tests, derived fields)
 };
 
 std::string_view to_string(Mode mode);
 std::string_view to_string(Quantity quantity);
-/// "field"/"particles"; "density"/"speed"/"pressure"/"vorticity"/"id"/"custom";
+/// "field"/"particles"; "density"/"speed"/"pressure"/"vorticity"/"dye"/"id"/"custom";
 /// nullopt otherwise.
 std::optional<Mode> parse_mode(std::string_view name);
 std::optional<Quantity> parse_quantity(std::string_view name);

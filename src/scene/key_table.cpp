@@ -42,8 +42,8 @@ constexpr std::array initial_density_choices{
     Choice<InitialDensity>{"hydrostatic", InitialDensity::hydrostatic},
 };
 constexpr std::array<std::string_view, 4> side_names{"left", "right", "bottom", "top"};
-constexpr std::array<std::string_view, 5> color_names{"density", "speed", "pressure", "vorticity",
-                                                      "id"};
+constexpr std::array<std::string_view, 6> color_names{"density",   "speed", "pressure",
+                                                      "vorticity", "dye",   "id"};
 constexpr std::array<std::string_view, 2> unit_names{"none", "SI"};
 constexpr std::array<std::string_view, 2> mode_names{"field", "particles"};
 
@@ -672,6 +672,14 @@ std::vector<Key> output_keys() {
     if (scene.output.units == "none") return std::nullopt;
     return toml_string(scene.output.units);
   };
+  Key dye = expression(
+      "output.dye", [](auto& s) -> auto& { return s.output.dye; }, "compiles; finite", "-",
+      "dye(x, y) at t = 0, carried by each particle (--color dye), e.g. "
+      "\"sin(8 * pi * y) > 0\" for stripes; \"\" = none");
+  dye.write = [](const Scene& scene) -> std::optional<std::string> {
+    if (scene.output.dye.empty()) return std::nullopt;
+    return toml_string(scene.output.dye);
+  };
   Key arrows = boolean(
       "output.arrows", [](auto& s) -> auto& { return s.output.arrows; },
       "velocity arrows over the frames, on a grid of about 24 cells across");
@@ -704,6 +712,7 @@ std::vector<Key> output_keys() {
       colormap,
       units,
       arrows,
+      dye,
       boolean(
           "output.video", [](auto& s) -> auto& { return s.output.video; },
           "also encode the frames as a video"),

@@ -273,6 +273,8 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
   const auto fill = compile(reader, "particles.fill", scene.fill, scene.sim.domain);
   const auto u = compile(reader, "initial.u", scene.velocity_u, scene.sim.domain);
   const auto v = compile(reader, "initial.v", scene.velocity_v, scene.sim.domain);
+  if (!scene.output.dye.empty())
+    (void)compile(reader, "output.dye", scene.output.dye, scene.sim.domain);
   std::shared_ptr<Expression> region;
   if (!scene.wall_region.empty()) {
     region = compile(reader, "walls.region", scene.wall_region, scene.sim.domain);
@@ -514,6 +516,20 @@ sph::Particles make_particles(Scene& scene) {
     const double dx = scene.sim.smoothing_length / scene.lattice.h_over_dx;
     sph::append_walls(particles, walls, particles.mass[0] * scene.walls.spacing / dx,
                       scene.sim.fluid.rest_density);
+  }
+  if (!scene.output.dye.empty()) {
+    // The dye at each particle's starting place; it moves with the particle from there.
+    const auto dye = compile_shared("output.dye", scene.output.dye);
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (particles.kind[i] != sph::ParticleKind::fluid) continue;
+      particles.dye[i] = (*dye)(particles.x[i], particles.y[i]);
+      if (!std::isfinite(particles.dye[i])) {
+        throw SceneError(file, "output.dye",
+                         "evaluates to " + number_text(particles.dye[i]) + " at (x, y) = (" +
+                             number_text(particles.x[i]) + ", " + number_text(particles.y[i]) +
+                             ")");
+      }
+    }
   }
   // Jitter moves particles off the sites load_scene checked: check again where they are.
   for (std::size_t i = 0; i < particles.size(); ++i) {

@@ -37,6 +37,7 @@ struct OutputParams {
   double color_centre = 0.0;           ///< centre of a symmetric range [unit of color]
   std::string units = "none";          ///< none | SI: units on the time label and colour bar
   bool arrows = false;                 ///< velocity arrows over the frames
+  std::string dye;  ///< muParser expression in x, y: each particle's dye at t = 0; "" = none
   std::string colormap = "auto";  ///< colormap name for the renderer; auto: diverging about rho0
                                   ///< for density, viridis otherwise
   bool video = false;             ///< also encode the frames as a video

@@ -29,6 +29,7 @@ struct Particles {
   std::vector<double> density_rate;  ///< d rho_i / dt of the last evaluation (S-3)
   std::vector<std::uint32_t> id;     ///< permanent particle number
   std::vector<ParticleKind> kind;    ///< fluid or wall
+  std::vector<double> dye;           ///< a passive marker set at t = 0 and carried along [-]
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);
@@ -40,7 +41,7 @@ struct Particles {
   struct Scratch;
   void permute_prefix(const std::vector<std::uint32_t>& order, Scratch& scratch, int threads);
   /// permute_prefix() of the arrays a force evaluation does not recompute
-  /// (FieldEvaluation::keeps: positions, velocities, mass, kind, id), and of the density
+  /// (FieldEvaluation::keeps: positions, velocities, mass, kind, id, dye), and of the density
   /// when `density_is_state` (continuity density). The others (accelerations, pressure,
   /// density rate, and a summation density) keep their old order until the evaluation
   /// that follows overwrites them.
@@ -100,7 +101,9 @@ struct ParticleField {
 
 /// Every per-particle array, in the one order that checkpoints store them, particle dumps
 /// write their columns (the `dumped` ones: x,y,vx,vy,density,pressure) and VTK files their
-/// point data (velocity, density, pressure, kind, id; then the points).
+/// point data (velocity, density, pressure, kind, id; then the points). The dye (0 unless
+/// the scene sets output.dye) is checkpointed but neither dumped nor in the VTK files, so
+/// those stay as they were.
 inline constexpr std::tuple kParticleFields{
     // clang-format off
     ParticleField<double>{"x", &Particles::x, "length", FieldEvaluation::keeps, true, VtkShown::point_x, "position"},
@@ -115,6 +118,7 @@ inline constexpr std::tuple kParticleFields{
     ParticleField<double>{"density_rate", &Particles::density_rate, "mass/length^2/time", FieldEvaluation::overwrites, false, VtkShown::no, ""},
     ParticleField<ParticleKind>{"kind", &Particles::kind, "", FieldEvaluation::keeps, false, VtkShown::scalar, "kind"},
     ParticleField<std::uint32_t>{"id", &Particles::id, "", FieldEvaluation::keeps, false, VtkShown::scalar, "id"},
+    ParticleField<double>{"dye", &Particles::dye, "-", FieldEvaluation::keeps, false, VtkShown::no, ""},
     // clang-format on
 };
 
