@@ -142,7 +142,34 @@ TEST(FrameOutput, SnapshotHoldsOnlyTheArraysAFrameReads) {
   // Reused for another quantity: the arrays it no longer needs are dropped.
   sph::app::copy_frame_arrays(p, sph::render::Quantity::pressure, copy);
   EXPECT_EQ(copy.pressure, p.pressure);
-  EXPECT_TRUE(copy.vx.empty());
+  // The automatic range reads the flow's divergence, so every snapshot has the velocities.
+  EXPECT_EQ(copy.vx, p.vx);
+  sph::app::copy_frame_arrays(p, sph::render::Quantity::vorticity, copy);
+  EXPECT_EQ(copy.vy, p.vy);
+  EXPECT_TRUE(copy.pressure.empty());
+  sph::app::copy_frame_arrays(p, sph::render::Quantity::id, copy);
+  EXPECT_EQ(copy.id, p.id);
+  sph::app::copy_frame_arrays(p, sph::render::Quantity::dye, copy);
+  EXPECT_EQ(copy.dye, p.dye);
+  EXPECT_TRUE(copy.id.empty());
+}
+
+// Every colouring and the arrow overlay render through the render thread (a snapshot that
+// lacks an array the frame reads fails the run with exit 4).
+TEST(FrameOutput, EveryQuantityRendersFromItsSnapshot) {
+  for (const char* color : {"density", "speed", "pressure", "vorticity", "dye", "id"}) {
+    // No scene range: the automatic one, which reads more than the quantity itself.
+    const fs::path dir = fresh_dir(std::string("quantity_") + color);
+    auto s = sph::scene::load_scene(
+        scene("taylor_green"), {"particles.spacing=0.05", "output.width=96", "output.height=96",
+                                std::string("output.color=") + color, "output.arrows=true",
+                                "output.dye=x > 0.5", "output.color_range=auto"});
+    sph::Simulation sim(s.sim, sph::scene::make_particles(s));
+    sph::app::FrameOutput frames(s, dir, sim.diagnostics().max_speed);
+    frames.maybe_render(sim);
+    EXPECT_NO_THROW(frames.finish()) << color;
+    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000000.png")) << color;
+  }
 }
 
 // Frames drawn on the render thread while the simulation steps on are byte for byte the

@@ -37,8 +37,9 @@ sph::render::RenderSettings frame_settings(const sph::scene::Scene& scene,
                                            double initial_max_speed);
 
 /// Copies into `to` the arrays of `from` that a frame of `quantity` reads (positions,
-/// masses, densities and kinds; velocities for speed, pressures for pressure); the others
-/// are left empty. Reuses `to`'s storage.
+/// masses, densities, kinds and velocities, which the automatic colour range reads for every
+/// quantity; pressures for pressure, dye for dye, ids for id); the others are left empty.
+/// Reuses `to`'s storage.
 void copy_frame_arrays(const sph::Particles& from, sph::render::Quantity quantity,
                        sph::Particles& to);
 

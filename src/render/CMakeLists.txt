@@ -41,6 +41,7 @@ find_package(Threads REQUIRED)
 
 # Everything but the GL context, shared by the renderer and its EGL twin.
 add_library(sph_render_common OBJECT
+  arrows.cpp
   color_range.cpp
   colorbar_layout.cpp
   colormap.cpp
