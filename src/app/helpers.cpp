@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 
 #include "app/interrupt.hpp"
@@ -50,6 +51,7 @@ HelperResult run_helper(const fs::path& program, const std::vector<std::string>&
   HelperResult result;
   const FileActions actions(quiet);
   pid_t child = -1;
+  std::fflush(nullptr);  // what sph-render printed comes before what the helper prints
   if (posix_spawn(&child, program.c_str(), actions.get(), nullptr, argv.data(), environ) != 0) {
     result.status = 127;
     return result;

@@ -393,7 +393,12 @@ int Run::finish(bool diverged) {
 #endif
   fill_summary_totals();
   sph::io::write_run_summary(options_.out / "run.json", summary_);
-  if (!options_.quiet) print_summary(summary_, last_row_.dissipated_energy);
+  if (!options_.quiet) {
+    // run.json says "running" until the video is made; the console says where it is.
+    sph::io::RunSummary shown = summary_;
+    if (shown.status == "running") shown.status = "steps completed, video next";
+    print_summary(shown, last_row_.dissipated_energy);
+  }
   return run_helpers(exit_code);
 }
 
