@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core_fixtures.hpp"
+#include "sph/conservation.hpp"
 
 namespace sph {
 namespace {
@@ -124,3 +125,26 @@ TEST(Conservation, LeapfrogConservesTotalEnergy) {
 
 }  // namespace
 }  // namespace sph
+
+// run.json's drifts: relative to the initial energy and momentum scale where those are the
+// larger, and never a ratio to zero. A fluid at rest (E0 of round-off size, 1.8e-15 for 400
+// particles, P = 1e-31) reported 0.12 and 5.8e269 before the 1e-12 M c^2 / M c floor.
+TEST(Conservation, RelativeDriftsHaveAnAcousticFloor) {
+  sph::Diagnostics initial, now;
+  initial.total_energy = 0.25;
+  now.total_energy = 0.2475;
+  initial.momentum_x = 0.0;
+  now.momentum_x = 3e-4;
+  now.momentum_y = 4e-4;
+  const sph::RelativeDrifts moving = sph::relative_drifts(initial, now, 0.5, 1.0, 10.0);
+  EXPECT_DOUBLE_EQ(moving.energy, -0.01);   // (0.2475 - 0.25) / 0.25
+  EXPECT_DOUBLE_EQ(moving.momentum, 1e-3);  // 5e-4 / 0.5
+  sph::Diagnostics rest0, rest1;
+  rest0.total_energy = 1.8319655080683e-15;
+  rest1.total_energy = 1.609909082848068e-15;
+  rest1.momentum_x = -2.5e-31;
+  rest1.momentum_y = 5.2e-31;
+  const sph::RelativeDrifts rest = sph::relative_drifts(rest0, rest1, 1e-300, 1.0, 10.0);
+  EXPECT_NEAR(rest.energy, -2.2e-16 / 1e-10, 1e-7);  // floor 1e-12 M c^2 = 1e-10
+  EXPECT_LT(std::abs(rest.momentum), 1e-18);         // 5.8e-31 / (1e-12 M c = 1e-11)
+}

@@ -17,6 +17,7 @@
 #include "io/io_error.hpp"
 #include "io/particle_dump.hpp"
 #include "sph/conservation.hpp"
+#include "sph/eos.hpp"
 #include "sph/pair_sweeps.hpp"
 
 #ifdef SPH_HAVE_RENDER
@@ -413,16 +414,17 @@ void Run::fill_summary_totals() {
                                                  : 0.0;
   summary_.force_evaluations = sim.force_evaluations();
   summary_.steps_with_force_violations = sim.steps_with_violations();
-  summary_.relative_energy_drift = (last_row_.total_energy - initial_.total_energy) /
-                                   std::max(std::abs(initial_.total_energy), 1e-300);
   // Where walls or gravity act the fluid may start at rest: then the scale is the larger
   // of the initial and the final sum m |v|.
   const double momentum_denominator =
       summary_.momentum_conserved ? momentum_norm_
                                   : std::max(momentum_norm_, momentum_scale(sim.particles()));
-  summary_.relative_momentum_drift = std::hypot(last_row_.momentum_x - initial_.momentum_x,
-                                                last_row_.momentum_y - initial_.momentum_y) /
-                                     momentum_denominator;
+  const sph::EquationOfStateModel eos(scene_.sim.fluid);
+  const double sound_speed = std::sqrt(eos.sound_speed_squared(scene_.sim.fluid.rest_density));
+  const sph::RelativeDrifts drifts = sph::relative_drifts(initial_, last_row_, momentum_denominator,
+                                                          summary_.total_mass, sound_speed);
+  summary_.relative_energy_drift = drifts.energy;
+  summary_.relative_momentum_drift = drifts.momentum;
   summary_.peak_resident_bytes = sph::app::peak_resident_bytes();
 }
 

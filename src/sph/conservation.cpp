@@ -1,5 +1,8 @@
 #include "sph/conservation.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace sph {
 
 MomentumBudget momentum_budget(const ActiveTerms& terms, const SimulationParams& params) {
@@ -19,6 +22,20 @@ MomentumBudget momentum_budget(const ActiveTerms& terms, const SimulationParams&
         "antisymmetric in pairs; the drift is its truncation error";
   }
   return budget;
+}
+
+RelativeDrifts relative_drifts(const Diagnostics& initial, const Diagnostics& now,
+                               double momentum_scale, double fluid_mass, double sound_speed) {
+  constexpr double kRoundOff = 1e-12;
+  const double energy_floor = kRoundOff * fluid_mass * sound_speed * sound_speed;
+  const double momentum_floor = kRoundOff * fluid_mass * sound_speed;
+  RelativeDrifts drifts;
+  drifts.energy = (now.total_energy - initial.total_energy) /
+                  std::max({std::abs(initial.total_energy), energy_floor, 1e-300});
+  drifts.momentum =
+      std::hypot(now.momentum_x - initial.momentum_x, now.momentum_y - initial.momentum_y) /
+      std::max({momentum_scale, momentum_floor, 1e-300});
+  return drifts;
 }
 
 }  // namespace sph

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sph/config.hpp"
+#include "sph/diagnostics.hpp"
 #include "sph/simulation.hpp"
 
 namespace sph {
@@ -20,5 +21,19 @@ struct MomentumBudget {
 /// gravity exchange momentum with the fluid, and particle shifting's velocity correction
 /// changes each velocity on its own. `terms` are the run's (Simulation::active_terms()).
 MomentumBudget momentum_budget(const ActiveTerms& terms, const SimulationParams& params);
+
+/// The drifts run.json reports, each relative to its scale.
+struct RelativeDrifts {
+  double energy = 0.0;    ///< (E - E0) / max(|E0|, 1e-12 M c^2)
+  double momentum = 0.0;  ///< |P - P0| / max(momentum_scale, 1e-12 M c)
+};
+
+/// Drifts of the total energy and momentum from `initial` to `now`. `momentum_scale` is the
+/// sum of m |v| the momentum drift is measured against [momentum]; `fluid_mass` M [mass] and
+/// `sound_speed` c [length/time] set the floor of both scales: changes below 1e-12 of the
+/// acoustic scales M c^2 and M c are round-off, so a fluid at rest (E0 = 0, P = 0) reports
+/// drifts of round-off size, not their ratio to zero.
+RelativeDrifts relative_drifts(const Diagnostics& initial, const Diagnostics& now,
+                               double momentum_scale, double fluid_mass, double sound_speed);
 
 }  // namespace sph
