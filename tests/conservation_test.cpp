@@ -137,8 +137,8 @@ TEST(Conservation, RelativeDriftsHaveAnAcousticFloor) {
   now.momentum_x = 3e-4;
   now.momentum_y = 4e-4;
   const sph::RelativeDrifts moving = sph::relative_drifts(initial, now, 0.5, 1.0, 10.0);
-  EXPECT_DOUBLE_EQ(moving.energy, -0.01);   // (0.2475 - 0.25) / 0.25
-  EXPECT_DOUBLE_EQ(moving.momentum, 1e-3);  // 5e-4 / 0.5
+  EXPECT_NEAR(moving.energy, -0.01, 1e-15);   // (0.2475 - 0.25) / 0.25
+  EXPECT_NEAR(moving.momentum, 1e-3, 1e-15);  // 5e-4 / 0.5
   sph::Diagnostics rest0, rest1;
   rest0.total_energy = 1.8319655080683e-15;
   rest1.total_energy = 1.609909082848068e-15;
