@@ -241,15 +241,17 @@ TEST(MemoryEstimate, CountsFramesByPixelAndByParticle) {
   EXPECT_EQ(estimate_memory(in).frames - field, 800 * 600 * 34);
   in.frame_width = 800;
   in.fluid_particles = 20000;
-  EXPECT_EQ(estimate_memory(in).frames - field, 10000 * (80 + 240));
+  // per particle: the GL instance data and llvmpipe's (80), its binned triangles (240) and
+  // the render thread's three snapshots (3 x 57)
+  EXPECT_EQ(estimate_memory(in).frames - field, 10000 * (80 + 240 + 3 * 57));
   in.fluid_particles = 10000000;
   const std::int64_t many = estimate_memory(in).frames;
   in.fluid_particles = 11000000;
-  EXPECT_EQ(estimate_memory(in).frames - many, 1000000 * 80);  // binned triangles at their cap
+  EXPECT_EQ(estimate_memory(in).frames - many, 1000000 * (80 + 3 * 57));  // binned at the cap
   in.particle_frames = true;
   const std::int64_t discs = estimate_memory(in).frames;
   in.fluid_particles = 10000000;
-  EXPECT_EQ(discs - estimate_memory(in).frames, 1000000 * 240);
+  EXPECT_EQ(discs - estimate_memory(in).frames, 1000000 * (240 + 3 * 57));
 }
 
 // Files encoded whole: a VTK file 348 bytes a particle (fluid and walls), a checkpoint 255;

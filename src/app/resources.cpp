@@ -58,6 +58,11 @@ constexpr std::int64_t kPixelBytes = 8 + 4 + 4 + 3 * kFramesInFlight;
 constexpr std::int64_t kFieldParticleBytes = 80;
 constexpr std::int64_t kBinnedParticleBytes = 240;
 constexpr std::int64_t kBinnedBytesMax = std::int64_t{128} << 20;
+// The render thread's snapshots (app/frame_output.hpp): the one being drawn and at most two
+// queued, each with x, y, mass, density, vx, vy (6 doubles), the kind (1 byte) and the
+// quantity's own array (at most a double).
+constexpr std::int64_t kSnapshots = 3;
+constexpr std::int64_t kSnapshotParticleBytes = kSnapshots * (6 * 8 + 1 + 8);
 constexpr std::int64_t kDiscParticleBytes = 240;
 
 // Files encoded whole in memory, one at a time, per particle (fluid and walls):
@@ -230,6 +235,7 @@ MemoryEstimate estimate_memory(const MemoryInputs& in) {
     const std::int64_t pixels =
         std::int64_t{std::max(in.frame_width, 0)} * std::max(in.frame_height, 0);
     e.frames = kRendererBytes + times(pixels, kPixelBytes);
+    e.frames += times(all, kSnapshotParticleBytes);
     e.frames += in.particle_frames
                     ? times(all, kDiscParticleBytes)
                     : times(all, kFieldParticleBytes) +
