@@ -8,6 +8,19 @@
 
 namespace sph {
 
+namespace {
+
+/// U^2 = max_i |v_i|^2: a max is exact in any order, so the same for any thread count.
+double max_speed_squared(const double* vx, const double* vy, std::int64_t n, int threads) {
+  double max_v2 = 0.0;
+#pragma omp parallel for reduction(max : max_v2) schedule(static) num_threads(thread_count(threads))
+  for (std::int64_t i = 0; i < n; ++i)
+    max_v2 = std::max(max_v2, vx[i] * vx[i] + vy[i] * vy[i]);
+  return max_v2;
+}
+
+}  // namespace
+
 ParticleShifter::ParticleShifter(const ShiftingParams& params, double smoothing_length,
                                  double rest_density, int threads)
     : params_(params), kernel_(smoothing_length), rest_density_(rest_density), threads_(threads) {}
@@ -27,12 +40,7 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
   const double* mass = particles.mass.data();
   const double* density = particles.density.data();
 
-  // U = max_i |v_i|: a max is exact in any order, so the same for any thread count.
-  double max_v2 = 0.0;
-#pragma omp parallel for reduction(max \
-                                   : max_v2) schedule(static) num_threads(thread_count(threads_))
-  for (std::int64_t i = 0; i < n; ++i)
-    max_v2 = std::max(max_v2, vx[i] * vx[i] + vy[i] * vy[i]);
+  const double max_v2 = max_speed_squared(vx, vy, n, threads_);
   const double h = kernel_.smoothing_length();
   // Sun et al. (2017) eq. 7: CFL Ma (2h)^2 = 4 h U dt at dt = CFL h / c; A = 4 is theirs.
   const double diffusion = params_.coefficient * h * std::sqrt(max_v2) * dt;
@@ -127,7 +135,16 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
     }
   }
 
-  // Apply: positions and velocities only now, after every particle has read the old ones.
+  apply_shifts(particles, n, extra_vx, extra_vy);
+}
+
+// Positions and velocities only now, after every particle has read the old ones.
+void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double* extra_vx,
+                                   double* extra_vy) const {
+  double* x = particles.x.data();
+  double* y = particles.y.data();
+  double* vx = particles.vx.data();
+  double* vy = particles.vy.data();
 #pragma omp parallel for schedule(static) num_threads(thread_count(threads_))
   for (std::int64_t i = 0; i < n; ++i) {
     x[i] += shift_x_[i];

@@ -26,6 +26,7 @@
 /// the same for any thread count. Nothing is carried from step to step.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "config.hpp"
@@ -56,6 +57,10 @@ class ParticleShifter {
   const std::vector<double>& shift_y() const { return shift_y_; }
 
  private:
+  /// Adds the computed shifts and velocity corrections to the first n particles (and the
+  /// corrections to extra_vx/vy where given).
+  void apply_shifts(Particles& particles, std::int64_t n, double* extra_vx, double* extra_vy) const;
+
   ShiftingParams params_;
   CubicSpline kernel_;
   double rest_density_;
