@@ -182,6 +182,11 @@ TEST(DensityDiffusion, HydrostaticFormLeavesAHydrostaticColumnAlone) {
 TEST(DensityDiffusion, HeatingAccountsForTheInternalEnergyItChanges) {
   for (const DensityDiffusion form : kForms) {
     testing::State s = noisy_state(true);
+    // Tait (S-16): with the isothermal EOS and no background pressure P / rho^2 = c^2 / rho,
+    // so the total sum_i m_i P_i / rho_i^2 D_i = c^2 sum_i (m_i / rho_i) D_i vanishes with
+    // the mass balance (measured 6e-16 of a scale of 55) and could not tell a missing term.
+    s.params.fluid.eos = EquationOfState::tait;
+    s.params.fluid.gamma = 7.0;
     const std::vector<double> d = diffusion_of(s, form);
     const Rates on = evaluate(s, form);
     EXPECT_EQ(evaluate(s, DensityDiffusion::none).heating, 0.0);
@@ -194,7 +199,7 @@ TEST(DensityDiffusion, HeatingAccountsForTheInternalEnergyItChanges) {
       power += term;
       scale += std::abs(term);
     }
-    EXPECT_GT(scale, 0.0);
+    EXPECT_GT(std::abs(power), 1e-3 * scale) << to_string(form);  // a total that can fail
     EXPECT_NEAR(on.heating, -power, 1e-12 * scale) << to_string(form);
   }
 }
