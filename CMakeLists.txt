@@ -30,6 +30,10 @@ if(SPH_NATIVE)
   target_compile_options(sph_warnings INTERFACE -march=native)
 endif()
 if(SPH_SANITIZE)
+  # The sanitized build (RelWithDebInfo) at -O1 with line tables only: half the compile time
+  # of -O2 -g under the sanitizers, and reports still name file and line. The pair sweeps,
+  # where the sanitized suite spends its time, stay at -O2 (src/sph/CMakeLists.txt).
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()

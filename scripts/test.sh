@@ -3,7 +3,7 @@
 # the tests (warnings as errors), checks formatting, and runs the whole test suite three
 # ways: the release build; the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (+ LeakSanitizer; the `sanitize` preset's build, in build-sanitize); and a minute of the
-# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 minutes on 2 cores.
+# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 25 minutes on 2 cores.
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,9 +21,12 @@ BUILD_DIR=build scripts/validate.sh --quick
 # Google Benchmark, the end-to-end runs and docs/PERFORMANCE.md's report, into build/.
 BUILD_DIR=build bench/performance.sh --quick
 
-# The same suite under the sanitizers (3-10x slower; about 2.5 minutes here).
+# The same suite under the sanitizers (3-10x slower), less the EGL twins of the shear-layer
+# reference frames: the EGL context code is the same for every scene (the Taylor-Green and
+# dam-break twins run it here), and each shear-layer frame costs about 8 s under the
+# sanitizers. The release run above runs them all.
 BUILD_DIR=build-sanitize scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=ON \
   -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF
-(cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900)
+(cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900 -E '^reference_egl[.]shear_layer-')
 
 scripts/fuzz.sh "${FUZZ_SECONDS:-60}"

@@ -28,11 +28,23 @@ endif()
 # AVX2 copies that the linker may use for everyone; tests/check_isa_object.sh checks).
 # -ffp-contract=off in both copies: no fused multiply-add, so both give the same bits.
 set_source_files_properties(pair_sweeps_baseline.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Under AddressSanitizer, its use-after-scope instrumentation of the sweeps' many inlined
+# block temporaries made GCC 12 take about 6 minutes per sweep file (13 s without the
+# sanitizers); without it, 24 s. The sweeps keep every other AddressSanitizer check (their
+# loads and stores, the heap) and UndefinedBehaviorSanitizer's; their locals are values.
+# -O2: the sanitized suite spends its time here (the rest of that build is at -O1).
+set(sph_sweep_sanitize_options "")
+if(SPH_SANITIZE)
+  set(sph_sweep_sanitize_options -O2 -fno-sanitize-address-use-after-scope)
+  set_property(SOURCE pair_sweeps_baseline.cpp APPEND PROPERTY COMPILE_OPTIONS
+               ${sph_sweep_sanitize_options})
+endif()
 if(SPH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   add_library(sph_pair_sweeps_avx2 OBJECT pair_sweeps_avx2.cpp)
   target_include_directories(sph_pair_sweeps_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(sph_pair_sweeps_avx2 PRIVATE sph_warnings)
-  target_compile_options(sph_pair_sweeps_avx2 PRIVATE -mavx2 -ffp-contract=off -fno-math-errno)
+  target_compile_options(sph_pair_sweeps_avx2 PRIVATE -mavx2 -ffp-contract=off -fno-math-errno
+                                                      ${sph_sweep_sanitize_options})
   target_compile_definitions(sph_pair_sweeps_avx2 PRIVATE $<$<NOT:$<CONFIG:Debug>>:SPH_AVX2_SWEEPS>)
   target_compile_definitions(sph_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:SPH_AVX2_SWEEPS>)
   if(SPH_OPENMP)
