@@ -35,7 +35,7 @@ void measure(const Particles& particles, const FluidParams& fluid, Diagnostics& 
   const auto block_count = static_cast<std::int64_t>(blocks);
   // Each block summed in memory order, the blocks' sums then added in block order: the
   // same additions in the same order for any number of threads.
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+#pragma omp parallel for schedule(dynamic, 1) num_threads(thread_count(threads))
   for (std::int64_t b = 0; b < block_count; ++b) {
     Partial s;
     const std::size_t first = static_cast<std::size_t>(b) * kBlock;

@@ -20,7 +20,7 @@ template <class Body>
 void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
   const auto& start = grid.cell_start();
   const std::int64_t cells = grid.cell_count();
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+#pragma omp parallel for schedule(dynamic, kCellChunk) num_threads(thread_count(threads))
   for (std::int64_t c = 0; c < cells; ++c) {
     const auto cell = static_cast<std::uint32_t>(c);
     body(cell, start[cell], start[cell + 1]);
@@ -33,7 +33,7 @@ void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
 double uniform_mass(const double* mass, std::int64_t n, int threads) {
   if (n == 0) return 0.0;
   bool equal = true;
-#pragma omp parallel for reduction(&& : equal) schedule(static) num_threads(thread_count(threads))
+#pragma omp parallel for reduction(&& : equal) schedule(dynamic, kIndexChunk) num_threads(thread_count(threads))
   for (std::int64_t k = 1; k < n; ++k)
     equal = equal && mass[k] == mass[0];
   return equal ? mass[0] : 0.0;
@@ -83,7 +83,7 @@ double ForceEvaluator::wall_energy(const Particles& p, std::size_t fluid_count) 
   const double* wy = walls_->y.data();
   std::vector<double> energy(fluid_count, 0.0);
   const auto n = static_cast<std::int64_t>(fluid_count);
-#pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
   for (std::int64_t i = 0; i < n; ++i) {
     const double xi = p.x[i], yi = p.y[i];
     const auto cell = static_cast<std::uint32_t>(grid.cell_of(xi, yi));
@@ -117,7 +117,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
     p_over_rho2[k] = (pressure[k] - pb) / (density[k] * density[k]);
   };
   if (model_.density_method == DensityMethod::continuity) {
-#pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
     for (std::int64_t k = 0; k < n; ++k)
       set_pressure(k);
     return;
@@ -133,7 +133,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   const double common_mass = common_mass_;
   const bool uniform = common_mass > 0.0;
   const int threads = thread_count(model_.threads);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
   for (std::int64_t k = 0; k < n; ++k)
     sum[k] = uniform ? 1.0 : mass[k];
   sweeps::density_pairs({.grid = &grid,
@@ -150,7 +150,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
 
   const bool wall_density = walls_ && model_.walls.in_density;
   if (!wall_density) {
-#pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
     for (std::int64_t k = 0; k < n; ++k) {
       density[k] = value_norm * (sum_mass * sum[k]);
       set_pressure(k);
@@ -241,7 +241,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   double* ay = p.ay.data();
   double* density_rate = p.density_rate.data();
   double* heating = heating_.data();
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
   for (std::int64_t k = 0; k < n; ++k) {
     ax[k] = ay[k] = 0.0;
     if (continuity) density_rate[k] = 0.0;
@@ -281,7 +281,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   if (uniform) {
     // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
     const double m = common_mass, m2 = common_mass * common_mass;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
     for (std::int64_t k = 0; k < n; ++k) {
       ax[k] *= m;
       ay[k] *= m;
@@ -361,7 +361,7 @@ void ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
   }
   if (gx != 0.0 || gy != 0.0) {
     // METHOD.md "Momentum": + g.
-#pragma omp parallel for schedule(static) num_threads(thread_count(model_.threads))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
     for (std::int64_t k = 0; k < n; ++k) {
       ax[k] += gx;
       ay[k] += gy;

@@ -135,7 +135,7 @@ void NeighborGrid::build(const double* x, const double* y, std::size_t n, int th
   sorted_.resize(n);
   std::uint32_t* cell = particle_cell_.data();
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads))
   for (std::int64_t i = 0; i < count; ++i)
     cell[i] = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
   // The counting sort itself is serial: its order is the particles' index order.

@@ -29,7 +29,9 @@ namespace {
 /// row_groups): the rows of one group on all threads at once (their forward stencils
 /// write disjoint rows), the groups one after another, and the cells of a row in order.
 /// So each particle's entries receive the same additions in the same order for any
-/// number of threads.
+/// number of threads and any schedule. The rows of a group are handed out one at a time
+/// (a dynamic schedule): a thread whose core is shared with other work sweeps fewer rows
+/// instead of holding the others at the group's barrier (docs/PERFORMANCE.md, "Under load").
 /// body(cell, forward stencil of cell) is called for every cell; the stencil is computed
 /// at a row's ends and advanced by one cell elsewhere (NeighborGrid::stencil_advances).
 /// Each thread calls its own copy of `body`: a body that captures its pointers and
@@ -43,7 +45,7 @@ void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& bo
     Body local = body;
     for (const std::vector<int>& rows : grid.row_groups()) {
       const auto count = static_cast<std::int64_t>(rows.size());
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 1)
       for (std::int64_t k = 0; k < count; ++k) {
         const int cy = rows[static_cast<std::size_t>(k)];
         Stencil stencil;

@@ -32,7 +32,7 @@ void permute_prefix(std::vector<T>& values, const std::vector<std::uint32_t>& or
   const T* from = values.data();
   const std::uint32_t* index = order.data();
   T* to = scratch.data();
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads))
   for (std::int64_t k = 0; k < n; ++k)
     to[k] = from[index[k]];
   std::copy(values.begin() + n, values.end(), scratch.begin() + n);

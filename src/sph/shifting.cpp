@@ -13,7 +13,8 @@ namespace {
 /// U^2 = max_i |v_i|^2: a max is exact in any order, so the same for any thread count.
 double max_speed_squared(const double* vx, const double* vy, std::int64_t n, int threads) {
   double max_v2 = 0.0;
-#pragma omp parallel for reduction(max : max_v2) schedule(static) num_threads(thread_count(threads))
+  const int team = thread_count(threads);
+#pragma omp parallel for reduction(max : max_v2) schedule(dynamic, kIndexChunk) num_threads(team)
   for (std::int64_t i = 0; i < n; ++i)
     max_v2 = std::max(max_v2, vx[i] * vx[i] + vy[i] * vy[i]);
   return max_v2;
@@ -67,7 +68,7 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
 
   // Gather over the full stencil: each particle sums its own neighbours in cell order and
   // writes only its own entries, so any thread count gives the same bits.
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads_))
+#pragma omp parallel for schedule(dynamic, kCellChunk) num_threads(thread_count(threads_))
   for (std::int64_t c = 0; c < cells; ++c) {
     const auto cell = static_cast<std::uint32_t>(c);
     const Stencil stencil = grid.stencil(cell);
@@ -145,7 +146,7 @@ void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double*
   double* y = particles.y.data();
   double* vx = particles.vx.data();
   double* vy = particles.vy.data();
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads_))
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads_))
   for (std::int64_t i = 0; i < n; ++i) {
     x[i] += shift_x_[i];
     y[i] += shift_y_[i];

@@ -18,13 +18,13 @@ namespace sph {
 
 namespace {
 
-/// Runs body(i) for every i in [0, n), split statically over `threads` (>= 1: the run's
-/// count, threads_for()). For element-wise updates, whose result does not depend on the
-/// number of threads.
+/// Runs body(i) for every i in [0, n), in chunks shared out dynamically over `threads` (>= 1:
+/// the run's count, threads_for(); parallel.hpp's kIndexChunk). For element-wise updates,
+/// whose result depends on neither the number of threads nor the schedule.
 template <class Body>
 void for_each_index(std::size_t n, int threads, Body&& body) {
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
   for (std::int64_t i = 0; i < count; ++i)
     body(static_cast<std::size_t>(i));
 }
@@ -280,7 +280,7 @@ struct Simulation::Impl {
     const auto n = static_cast<std::int64_t>(state.particles.size());
     const double* ax = state.particles.ax.data();
     const double* ay = state.particles.ay.data();
-#pragma omp parallel for reduction(max : max_a2) schedule(static) num_threads(threads)
+#pragma omp parallel for reduction(max : max_a2) schedule(dynamic, kIndexChunk) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
       max_a2 = std::max(max_a2, ax[i] * ax[i] + ay[i] * ay[i]);
     return std::sqrt(max_a2);
@@ -310,7 +310,7 @@ struct Simulation::Impl {
     const double* ax = state.particles.ax.data();
     const double* ay = state.particles.ay.data();
     std::int64_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static) num_threads(threads)
+#pragma omp parallel for reduction(+ : count) schedule(dynamic, kIndexChunk) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
       count += (ax[i] * ax[i] + ay[i] * ay[i] > limit2) ? 1 : 0;
     return count;
@@ -491,7 +491,7 @@ struct Simulation::Impl {
     // first of them in memory order, so the message is the same for any number of threads.
     const auto n = static_cast<std::int64_t>(fluid);
     std::int64_t failing = 0;
-#pragma omp parallel for simd reduction(+ : failing) schedule(static) num_threads(threads)
+#pragma omp parallel for simd reduction(+ : failing) schedule(dynamic, kIndexChunk) num_threads(threads)
     for (std::int64_t k = 0; k < n; ++k)
       failing += good(static_cast<std::size_t>(k)) ? 0 : 1;
     std::int64_t first = n;
