@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # docs/PERFORMANCE.md's figures, rerun by one command: builds the release tree (scripts/build.sh), runs
-# the Google Benchmark of the core's parts (build/bench/sph_bench) and the end-to-end
-# benchmark (bench/end_to_end.py: sph-render over N = 10k..1M with 1 and 2 threads), and
-# writes docs/PERFORMANCE.md with its charts and CSVs (bench/performance_report.py).
-# About 10 minutes on 2 cores. Run it on a quiet machine: the figures are the fastest of
-# --repeat runs, but a machine busy with other work still slows every run.
+# the Google Benchmark of the core's parts (build/bench/sph_bench), the end-to-end
+# benchmark (bench/end_to_end.py: sph-render over N = 10k..1M with 1 and 2 threads), and,
+# in full mode where the LAMMPS binary is there, sph2d and LAMMPS side by side
+# (bench/peer_lammps.py: alternating rounds, 1 and 2 threads/ranks, the default and the
+# matched configuration; LMP=path picks the binary, default /tmp/peer-lammps/build/lmp_sph,
+# built once by the peer's build.sh, never here), and writes docs/PERFORMANCE.md with its
+# charts and CSVs (bench/performance_report.py). Without LAMMPS the document says so and
+# prints no ratio. About 15 minutes on 2 cores. Run it on a quiet machine: the figures are
+# the fastest of --repeat runs, but a machine busy with other work still slows every run.
 #
 # Usage: bench/performance.sh [--quick] [--repeat N] [--out-dir DIR]
-#   --quick      10k and 40k particles only, one run each, parts at 10k; into build/performance
-#                unless --out-dir is given (the test suite's short form)
-#   --repeat N   runs per end-to-end case (default 3)
+#   --quick      10k and 40k particles only, one run each, parts at 10k, no LAMMPS; into
+#                build/performance unless --out-dir is given (the test suite's short form)
+#   --repeat N   runs per end-to-end case, and rounds side by side with LAMMPS (default 3)
 #   --out-dir D  where PERFORMANCE.md and performance/ go (default docs)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -56,5 +60,11 @@ fi
   --benchmark_repetitions="$repetitions" \
   --benchmark_out="$work/sph_bench.csv" --benchmark_out_format=csv
 /usr/bin/python3 bench/end_to_end.py --build "$BUILD_DIR" --out "$work/end_to_end.csv" "${e2e[@]}"
+peer=()
+if [ "$quick" -eq 0 ]; then
+  /usr/bin/python3 bench/peer_lammps.py --build "$BUILD_DIR" --out "$work/peer_lammps.csv" \
+    --rounds "$repeat" --lmp "${LMP:-/tmp/peer-lammps/build/lmp_sph}"
+  peer=(--peer "$work/peer_lammps.csv")
+fi
 /usr/bin/python3 bench/performance_report.py --end-to-end "$work/end_to_end.csv" \
-  --parts "$work/sph_bench.csv" --out-dir "$out_dir" --command "$command"
+  --parts "$work/sph_bench.csv" "${peer[@]}" --out-dir "$out_dir" --command "$command"

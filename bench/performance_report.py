@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """docs/PERFORMANCE.md and its charts from the benchmark CSVs.
 
-Reads bench/end_to_end.py's CSV and, when given, sph_bench's Google Benchmark CSV; writes
-two charts (ns per particle-step against N; thread scaling) and the document, whose every
-number is read from those CSVs. The hand-written part is docs/performance/notes.md,
+Reads bench/end_to_end.py's CSV and, when given, sph_bench's Google Benchmark CSV and
+bench/peer_lammps.py's (sph2d and LAMMPS side by side); writes two charts (ns per
+particle-step against N; thread scaling) and the document, whose every number is read from
+those CSVs. The hand-written part is docs/performance/notes.md,
 included at the end.
 
 Usage: bench/performance_report.py --end-to-end FILE.csv [--parts FILE.csv]
-                                   [--out-dir docs] [--command TEXT]
+                                   [--peer FILE.csv] [--out-dir docs] [--command TEXT]
 """
 
 import argparse
@@ -29,11 +30,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 from sphpy import read_csv  # noqa: E402
 
-# The performance targets, and the peer figures (LAMMPS SPH on this kind of machine) they
-# are set against.
+# The performance targets. Against LAMMPS only a ratio measured in the same command counts
+# (bench/peer_lammps.py), never a figure from elsewhere.
 TARGET_2T, TARGET_1T = 10e6, 5e6
-LAMMPS_1T, LAMMPS_2T = 2.7e6, 5.3e6
-RATIO_LIMIT, BYTES_LIMIT, SCALING_TARGET = 1.3, 200.0, 1.8
+RATIO_LIMIT, BYTES_LIMIT, SCALING_TARGET, PEER_TARGET = 1.3, 200.0, 1.8, 2.0
+PEER_CASES = {
+    "default": "taylor_green_plain.toml, spacing 0.0025 (hex, h/dx 1.5, summation, isothermal)",
+    "matched": "matched: square lattice, h/dx 1.3 (2h = 2.6 dx), continuity density, Tait",
+}
 
 
 def read_parts(path):
@@ -90,6 +94,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--end-to-end", required=True)
     ap.add_argument("--parts")
+    ap.add_argument("--peer")
     ap.add_argument("--out-dir", default=os.path.join(ROOT, "docs"))
     ap.add_argument("--command", default="bench/performance.sh")
     args = ap.parse_args()
@@ -103,11 +108,36 @@ def main():
                   "best_ns_per_particle_step", "median_ns_per_particle_step",
                   "peak_bytes_per_particle"):
             r[k] = float(r[k])
+    peer_rows, peer_comments = [], []
+    if args.peer:
+        peer_rows, peer_comments = read_csv(args.peer, with_comments=True)
+        for r in peer_rows:
+            for k in ("threads", "particles", "steps", "runs"):
+                r[k] = int(r[k])
+            for k in ("best_particle_steps_per_second", "median_particle_steps_per_second"):
+                r[k] = float(r[k])
+    peer_by = {(r["case"], r["threads"]): r for r in peer_rows}
+    peer_ratios = [(case, t, peer_by[(case, t)]["best_particle_steps_per_second"] /
+                    peer_by[("lammps", t)]["best_particle_steps_per_second"])
+                   for t in sorted({r["threads"] for r in peer_rows})
+                   for case in PEER_CASES if (case, t) in peer_by and ("lammps", t) in peer_by]
+    if peer_ratios:
+        peer_sentence = ("The ratios over LAMMPS are measured side by side by the same command "
+                         "on the same machine (\"Side by side with LAMMPS\" below).")
+    elif args.peer:
+        peer_sentence = ("LAMMPS was not run (%s): no ratio against it." %
+                         "; ".join(c for c in peer_comments if c.startswith("LAMMPS not run"))
+                         .replace("LAMMPS not run: ", ""))
+    else:
+        peer_sentence = ("LAMMPS was not run by this command (`bench/performance.sh` runs it "
+                         "in full mode): no ratio against it.")
     figdir = os.path.join(args.out_dir, "performance")
     os.makedirs(figdir, exist_ok=True)
     shutil.copyfile(args.end_to_end, os.path.join(figdir, "end_to_end.csv"))
     if args.parts:
         shutil.copyfile(args.parts, os.path.join(figdir, "sph_bench.csv"))
+    if args.peer:
+        shutil.copyfile(args.peer, os.path.join(figdir, "peer_lammps.csv"))
 
     threads = sorted({r["threads"] for r in rows})
     by = {(r["nominal_particles"], r["threads"]): r for r in rows}
@@ -123,11 +153,15 @@ def main():
         ax.plot([r["particles"] for r in sel], [r["median_ns_per_particle_step"] for r in sel],
                 "x", color=ax.lines[-1].get_color(), alpha=0.6,
                 label="%d thread%s, median" % (t, "s" if t > 1 else ""))
-    for rate, name in ((LAMMPS_1T, "LAMMPS SPH, 1 core"), (LAMMPS_2T, "LAMMPS SPH, 2 cores")):
+    for r in peer_rows:
+        if r["program"] != "LAMMPS":
+            continue
+        rate = r["best_particle_steps_per_second"]
         ax.axhline(1e9 / rate, ls=":", color="grey")
         # At the right end, above the line: the curves fall with N, so they are lowest there.
-        ax.text(max(r["particles"] for r in rows), 1e9 / rate,
-                name + " (160k) ", ha="right", va="bottom", fontsize=7, color="grey")
+        ax.text(max(x["particles"] for x in rows), 1e9 / rate,
+                "LAMMPS SPH, %d rank%s, 160k, same command " % (r["threads"], "s" * (r["threads"] > 1)),
+                ha="right", va="bottom", fontsize=7, color="grey")
     ax.set_ylim(bottom=0)
     finish(fig, ax, "ns per particle-step (lower is better)",
            "sph-render end to end, default scene, rendering off",
@@ -174,11 +208,10 @@ def main():
         s = rate(mid, 2) / rate(mid, 1)
         targets.append(("2 threads over 1 at 160k", ">= %.1f" % SCALING_TARGET, "%.2f" % s,
                         s >= SCALING_TARGET))
-    for t, peer in ((1, LAMMPS_1T), (2, LAMMPS_2T)):
-        v = rate(mid, t)
-        if v is not None:
-            targets.append(("160k, %d thread%s, over LAMMPS SPH (%s)" % (t, "s" * (t > 1), fmt(peer)),
-                            ">= 2", "%.2f" % (v / peer), v / peer >= 2))
+    for case, t, ratio in peer_ratios:
+        targets.append(("over LAMMPS SPH side by side, %s, %d thread%s/rank%s" %
+                        (case, t, "s" * (t > 1), "s" * (t > 1)), ">= %.0f" % PEER_TARGET,
+                        "%.2f" % ratio, ratio >= PEER_TARGET))
 
     out = []
     w = out.append
@@ -213,9 +246,37 @@ def main():
         for name, goal, got, ok in targets:
             w("| %s | %s | %s | %s |" % (name, goal, got, "yes" if ok else "**no**"))
         w("")
-        w("The LAMMPS figures (2.7 million particle-steps/s on one core, 5.3 on two, 160,000 "
-          "particles) are the ones the targets were set against, measured on this kind of machine; "
-          "LAMMPS is not run here.")
+    w(peer_sentence)
+    w("")
+    if peer_rows:
+        w("## Side by side with LAMMPS")
+        w("")
+        w("`bench/peer_lammps.py`, run by the same command: sph2d and LAMMPS's SPH package "
+          "(the peer's `run.sh` and `in.tgv2d`, `%s`: Lucy kernel, cutoff 2.6 dx, Tait, "
+          "continuity density, 400 x 400 particles) on the inviscid Taylor-Green vortex, "
+          "alternating rounds; the fastest run of each, its median beside it; the ratio is "
+          "sph2d's fastest over LAMMPS's fastest at the same thread/rank count." % "-var PAIR "
+          "monaghan -var ALPHA 0.0")
+        w("")
+        for c in peer_comments:
+            w("- %s" % c.replace("|", "\\|"))
+        w("")
+        w("| case | threads / ranks | sph2d particles | sph2d (fastest) | (median) | LAMMPS "
+          "particles | LAMMPS (fastest) | (median) | ratio |")
+        w("|---|---|---|---|---|---|---|---|---|")
+        for case, t, ratio in peer_ratios:
+            s2, lp = peer_by[(case, t)], peer_by[("lammps", t)]
+            w("| %s | %d | %d | %s | %s | %d | %s | %s | %.2f |" %
+              (PEER_CASES[case], t, s2["particles"], fmt(s2["best_particle_steps_per_second"]),
+               fmt(s2["median_particle_steps_per_second"]), lp["particles"],
+               fmt(lp["best_particle_steps_per_second"]),
+               fmt(lp["median_particle_steps_per_second"]), ratio))
+        w("")
+        w("Particle-steps per second; %d steps, %d runs each. The commands (`/tmp/WORK` is the "
+          "run's temporary folder):" % (peer_rows[0]["steps"], peer_rows[0]["runs"]))
+        w("")
+        for r in peer_rows:
+            w("    %s" % r["command"])
         w("")
     w("## End to end")
     w("")
