@@ -11,7 +11,8 @@ of a shared machine falls on both programs. Two sph2d configurations:
            particles);
   matched  the same scene with LAMMPS's model: square lattice, h/dx 1.3 (2h = 2.6 dx, the
            same neighbours as LAMMPS's cutoff), continuity density, Tait (gamma 7, no
-           background pressure) (160,000 particles).
+           background pressure), and a diagnostics row every 20 steps as LAMMPS's thermo
+           output (in.tgv2d's THERMO 20) (160,000 particles).
 Particle-steps per second: sph2d's run.json (the time-step loop), LAMMPS's particles x steps
 over its "Loop time" (set-up excluded). The fastest of --rounds runs is each case's figure
 (load from other work only slows a run down); the median is kept beside it.
@@ -48,7 +49,7 @@ CONFIGS = {
     "default": [],
     "matched": ["particles.lattice=square", "particles.h_over_dx=1.3",
                 "fluid.density=continuity", "fluid.eos=tait", "fluid.gamma=7",
-                "fluid.background_pressure=0"],
+                "fluid.background_pressure=0", "output.csv_every=20"],
 }
 FIELDS = ["case", "program", "threads", "particles", "steps", "runs",
           "best_particle_steps_per_second", "median_particle_steps_per_second", "command"]
