@@ -9,6 +9,7 @@
 // per case (one process's peak cannot be split by case).
 #include <benchmark/benchmark.h>
 
+#include "app/wait_policy.hpp"
 #include "bench_scenes.hpp"
 #include "sph/forces.hpp"
 #include "sph/neighbor_grid.hpp"
@@ -237,4 +238,12 @@ BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c4, sph::KernelKind::wendland_c4,
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN(), after the waiting policy sph-render runs with (app/wait_policy.hpp).
+int main(int argc, char** argv) {
+  sph::app::restart_with_short_spin(argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
