@@ -93,6 +93,7 @@ def main():
     rows = []
     example = None
     started = time.time()
+    load_at_start = " ".join("%.2f" % v for v in os.getloadavg())
     cases = [(nominal, int(min(2000, max(10, round(args.work / nominal)))), threads)
              for nominal in counts for threads in thread_counts]
     results = {case: [] for case in cases}
@@ -129,8 +130,10 @@ def main():
               (nominal, particles, threads, steps, best / 1e6, median / 1e6, 1e9 / best,
                peak / particles), flush=True)
     with open(args.out, "w", newline="") as f:
-        f.write("# sph2d end-to-end benchmark (bench/end_to_end.py); %s; %d CPUs; %s UTC\n" %
-                (cpu_model(), os.cpu_count(), time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime())))
+        f.write("# sph2d end-to-end benchmark (bench/end_to_end.py); %s; %d CPUs; %s UTC; load "
+                "average at the start %s\n" %
+                (cpu_model(), os.cpu_count(), time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()),
+                 load_at_start))
         f.write("# one case: %s\n" % " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT)
                                                else c for c in example))
         writer = csv.DictWriter(f, fieldnames=FIELDS)

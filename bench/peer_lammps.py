@@ -15,7 +15,9 @@ of a shared machine falls on both programs. Two sph2d configurations:
            output (in.tgv2d's THERMO 20) (160,000 particles).
 Particle-steps per second: sph2d's run.json (the time-step loop), LAMMPS's particles x steps
 over its "Loop time" (set-up excluded). The fastest of --rounds runs is each case's figure
-(load from other work only slows a run down); the median is kept beside it.
+(load from other work only slows a run down); the median and every round's figure are kept
+beside it, so that a ratio can also be taken round by round (the runs of a round are
+minutes apart at most, a shared machine's load drifts over longer spans).
 
 LAMMPS: --lmp or $LMP (default /tmp/peer-lammps/build/lmp_sph, built by the peer's
 build.sh, never by this script); the peer's folder: --peer or $LAMMPS_PEER (default: the
@@ -52,7 +54,8 @@ CONFIGS = {
                 "fluid.background_pressure=0", "output.csv_every=20"],
 }
 FIELDS = ["case", "program", "threads", "particles", "steps", "runs",
-          "best_particle_steps_per_second", "median_particle_steps_per_second", "command"]
+          "best_particle_steps_per_second", "median_particle_steps_per_second",
+          "particle_steps_per_second_by_round", "command"]
 
 
 def find_peer(given):
@@ -113,8 +116,9 @@ def main():
     peer = find_peer(args.peer)
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     header = ["# sph2d against LAMMPS SPH side by side (bench/peer_lammps.py); %s; %d CPUs; "
-              "%s UTC" % (cpu_model(), os.cpu_count(),
-                          time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()))]
+              "%s UTC; load average at the start %s" %
+              (cpu_model(), os.cpu_count(), time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime()),
+               " ".join("%.2f" % v for v in os.getloadavg()))]
     missing = None
     if peer is None:
         missing = "the peer's run.sh (--peer, $LAMMPS_PEER) was not found"
@@ -158,12 +162,16 @@ def main():
                      "runs": len(e["rates"]),
                      "best_particle_steps_per_second": "%.6g" % max(e["rates"]),
                      "median_particle_steps_per_second": "%.6g" % statistics.median(e["rates"]),
+                     "particle_steps_per_second_by_round": " ".join("%.6g" % v for v in e["rates"]),
                      "command": " ".join(cmd)})
     for t in thread_counts:
-        peer_rate = max(results[("lammps", t)]["rates"])
+        peer_rates = results[("lammps", t)]["rates"]
         for case in ("default", "matched"):
-            print("%d thread(s)/rank(s), %s: sph2d over LAMMPS %.2f (fastest runs)" %
-                  (t, case, max(results[(case, t)]["rates"]) / peer_rate))
+            rates = results[(case, t)]["rates"]
+            print("%d thread(s)/rank(s), %s: sph2d over LAMMPS %.2f (fastest runs), %.2f "
+                  "(median of the rounds' ratios)" %
+                  (t, case, max(rates) / max(peer_rates),
+                   statistics.median(a / b for a, b in zip(rates, peer_rates))))
     with open(args.out, "w", newline="") as f:
         f.write(header[0] + "\n")
         w = csv.DictWriter(f, fieldnames=FIELDS)

@@ -17,6 +17,7 @@ import io
 import os
 import platform
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -122,6 +123,12 @@ def main():
                     peer_by[("lammps", t)]["best_particle_steps_per_second"])
                    for t in sorted({r["threads"] for r in peer_rows})
                    for case in PEER_CASES if (case, t) in peer_by and ("lammps", t) in peer_by]
+
+    def round_ratio(case, t):
+        """The median over the rounds of sph2d's figure over LAMMPS's of the same round."""
+        mine = [float(v) for v in peer_by[(case, t)]["particle_steps_per_second_by_round"].split()]
+        peer = [float(v) for v in peer_by[("lammps", t)]["particle_steps_per_second_by_round"].split()]
+        return statistics.median(a / b for a, b in zip(mine, peer))
     if peer_ratios:
         peer_sentence = ("The ratios over LAMMPS are measured side by side by the same command "
                          "on the same machine (\"Side by side with LAMMPS\" below).")
@@ -256,22 +263,23 @@ def main():
           "(the peer's `run.sh` and `in.tgv2d`, `%s`: Lucy kernel, cutoff 2.6 dx, Tait, "
           "continuity density, 400 x 400 particles) on the inviscid Taylor-Green vortex, "
           "alternating rounds; the fastest run of each, its median beside it; the ratio is "
-          "sph2d's fastest over LAMMPS's fastest at the same thread/rank count." % "-var PAIR "
-          "monaghan -var ALPHA 0.0")
+          "sph2d's fastest over LAMMPS's fastest at the same thread/rank count, and beside it "
+          "the median over the rounds of the ratio within a round (robust to a load that "
+          "drifts between rounds)." % "-var PAIR monaghan -var ALPHA 0.0")
         w("")
         for c in peer_comments:
             w("- %s" % c.replace("|", "\\|"))
         w("")
         w("| case | threads / ranks | sph2d particles | sph2d (fastest) | (median) | LAMMPS "
-          "particles | LAMMPS (fastest) | (median) | ratio |")
-        w("|---|---|---|---|---|---|---|---|---|")
+          "particles | LAMMPS (fastest) | (median) | ratio | ratio round by round (median) |")
+        w("|---|---|---|---|---|---|---|---|---|---|")
         for case, t, ratio in peer_ratios:
             s2, lp = peer_by[(case, t)], peer_by[("lammps", t)]
-            w("| %s | %d | %d | %s | %s | %d | %s | %s | %.2f |" %
+            w("| %s | %d | %d | %s | %s | %d | %s | %s | %.2f | %.2f |" %
               (PEER_CASES[case], t, s2["particles"], fmt(s2["best_particle_steps_per_second"]),
                fmt(s2["median_particle_steps_per_second"]), lp["particles"],
                fmt(lp["best_particle_steps_per_second"]),
-               fmt(lp["median_particle_steps_per_second"]), ratio))
+               fmt(lp["median_particle_steps_per_second"]), ratio, round_ratio(case, t)))
         w("")
         w("Particle-steps per second; %d steps, %d runs each. The commands (`/tmp/WORK` is the "
           "run's temporary folder):" % (peer_rows[0]["steps"], peer_rows[0]["runs"]))

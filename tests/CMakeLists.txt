@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Every test runs on one OpenMP thread unless it asks for more (the determinism tests do):
-# ctest runs tests side by side on all the cores, and OpenMP threads that spin at their
+# ctest runs tests side by side on all the cores, and OpenMP threads that wait at their
 # barriers while another test holds the cores make small runs many times slower
-# (docs/PERFORMANCE.md, "Limits and what was left alone").
+# (docs/PERFORMANCE.md, "Under load" and "Limits and what was left alone").
 set(SPH_TEST_ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # sph_add_test(NAME SOURCES... LIBS ...): one GoogleTest binary registered with CTest.

@@ -14,8 +14,9 @@ namespace sph {
 
 namespace {
 
-/// Runs body(cell, k_begin, k_end) for every cell, split statically over threads. Each
-/// body writes only the entries of the particles in its cell.
+/// Runs body(cell, k_begin, k_end) for every cell, in chunks of cells shared out dynamically
+/// over threads (parallel.hpp's kCellChunk). Each body writes only the entries of the
+/// particles in its cell.
 template <class Body>
 void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
   const auto& start = grid.cell_start();
