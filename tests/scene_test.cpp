@@ -383,8 +383,8 @@ TEST(Overrides, CreateGroupsTheFileLacks) {
 TEST(Overrides, ColorRangeAutoAndSymmetric) {
   const Scene fixed = sph::scene::load_scene(scene_path("dam_break"));
   EXPECT_TRUE(fixed.output.has_color_range);
-  const Scene automatic =
-      sph::scene::load_scene(scene_path("dam_break"), {"output.color_range=auto"});
+  const Scene automatic = sph::scene::load_scene(scene_path("dam_break"),
+                                                 {"output.color_range=auto", "output.units=none"});
   EXPECT_FALSE(automatic.output.has_color_range);
   EXPECT_FALSE(automatic.output.color_range_symmetric);
   const Scene centred = sph::scene::load_scene(
@@ -402,7 +402,8 @@ TEST(Overrides, ColorRangeAutoAndSymmetric) {
     SCOPED_TRACE(bad);
     EXPECT_THROW(sph::scene::load_scene(scene_path("dam_break"), {bad}), SceneError);
   }
-  // Defaults write nothing new: a scene without them reads back to the same text.
+  // Defaults write nothing new: a scene without them (units "none" is the default; the
+  // scene file says SI) reads back to the same text.
   EXPECT_EQ(to_toml(automatic).find("units"), std::string::npos);
   EXPECT_EQ(to_toml(automatic).find("arrows"), std::string::npos);
 }
