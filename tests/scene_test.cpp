@@ -378,6 +378,24 @@ TEST(Overrides, CreateGroupsTheFileLacks) {
   EXPECT_EQ(scene.output.width, 64);
 }
 
+// --color Q: another quantity than the file's drops the file's range and colour map (chosen
+// for the file's quantity) to auto; the file's own quantity keeps them (hydrostatic.toml
+// colours pressure over [0, rho0 g H] in viridis).
+TEST(Overrides, RecolouringKeepsTheRangeOfTheFilesOwnQuantity) {
+  const Scene same = sph::scene::load_scene(scene_path("hydrostatic"), {"output.color=pressure"});
+  EXPECT_TRUE(same.output.has_color_range);
+  EXPECT_EQ(same.output.color_min, 0.0);
+  EXPECT_EQ(same.output.color_max, 1000.0);
+  EXPECT_EQ(same.output.colormap, "viridis");
+  const Scene other = sph::scene::load_scene(scene_path("hydrostatic"), {"output.color=density"});
+  EXPECT_FALSE(other.output.has_color_range);
+  EXPECT_EQ(other.output.colormap, "auto");
+  const Scene kept = sph::scene::load_scene(
+      scene_path("hydrostatic"), {"output.color=density", "output.color_range=[990, 1010]"});
+  EXPECT_TRUE(kept.output.has_color_range);
+  EXPECT_EQ(kept.output.color_min, 990.0);
+}
+
 // output.color_range: "auto" undoes a scene's fixed range (dam_break sets [0, 3]),
 // { centre = c } asks for an automatic range symmetric about c; both read back from to_toml.
 TEST(Overrides, ColorRangeAutoAndSymmetric) {

@@ -300,10 +300,16 @@ Key gravity_key() {
 
 /// True when an override (--set output.color, --color) changed the coloured quantity and
 /// left `key` alone: the file's range or map was chosen for the file's quantity (dam_break's
-/// speed range [0, 3] painted its density frames solid), so it gives way to auto.
+/// speed range [0, 3] painted its density frames solid), so it gives way to auto. An
+/// override that names the file's own quantity changes nothing.
 bool recoloured(const SceneReader& reader, std::string_view key) {
   const auto overridden = [&](std::string_view k) { return reader.where(k).starts_with("--set "); };
-  return overridden("output.color") && !overridden(key);
+  if (!overridden("output.color") || overridden(key)) return false;
+  const auto quantity = [](const toml::node* node) {
+    const auto* text = node != nullptr ? node->as_string() : nullptr;
+    return text != nullptr ? text->get() : OutputParams{}.color;
+  };
+  return quantity(reader.find("output.color")) != quantity(reader.find_in_file("output.color"));
 }
 
 /// `[min, max]` into the scene, refusing a width that vanishes against the values.
@@ -335,13 +341,14 @@ void read_symmetric_range(const SceneReader& reader, OutputParams& output,
 }
 
 Key color_range_key() {
-  Key key = base(
-      "output.color_range", KeyKind::pair, "unit of color",
-      "colour range, fixed for the run (a --color or --set output.color without "
-      "it makes it auto, as it does output.colormap): \"auto\" (1st..99th percentile of the first "
-      "frame widened by 5 %, at least the flow's predicted variation: density rho0 "
-      "M^2, M = U / c), [min, max], or { centre = c } (auto, symmetric about c; "
-      "vorticity is always symmetric about 0)");
+  Key key =
+      base("output.color_range", KeyKind::pair, "unit of color",
+           "colour range, fixed for the run (a --color or --set output.color naming another "
+           "quantity than the file's, without it, makes it auto, as it does output.colormap): "
+           "\"auto\" (1st..99th percentile of the first "
+           "frame widened by 5 %, at least the flow's predicted variation: density rho0 "
+           "M^2, M = U / c), [min, max], or { centre = c } (auto, symmetric about c; "
+           "vorticity is always symmetric about 0)");
   key.default_text = "\"auto\"";
   key.rule = "\"auto\"; [min, max] with max - min > 1e-9 max(|min|, |max|); { centre = c }";
   key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {

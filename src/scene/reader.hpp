@@ -91,12 +91,20 @@ inline std::string position_text(const std::string& file, const toml::source_pos
 /// The TOML tree of one scene file with its --set overrides applied.
 class SceneReader {
  public:
+  /// `file_root`: the file's own tree, before the overrides (null: the same as `root`).
   SceneReader(std::string file, const toml::table& root,
-              std::map<std::string, std::string> overrides)
-      : file_(std::move(file)), root_(root), overrides_(std::move(overrides)) {}
+              std::map<std::string, std::string> overrides, const toml::table* file_root = nullptr)
+      : file_(std::move(file)),
+        root_(root),
+        file_root_(file_root != nullptr ? *file_root : root),
+        overrides_(std::move(overrides)) {}
 
   /// The node at a dotted path, or nullptr.
   const toml::node* find(std::string_view key) const { return root_.at_path(key).node(); }
+  /// The node the file itself wrote at a dotted path (no override), or nullptr.
+  const toml::node* find_in_file(std::string_view key) const {
+    return file_root_.at_path(key).node();
+  }
 
   /// Where an error about `key` points: the override that set it, else `region` or the
   /// key's node, else the nearest enclosing table written in the file, else the file.
@@ -279,6 +287,7 @@ class SceneReader {
 
   std::string file_;
   const toml::table& root_;
+  const toml::table& file_root_;
   std::map<std::string, std::string> overrides_;
 };
 

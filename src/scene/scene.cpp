@@ -468,8 +468,9 @@ Scene parse_scene(const std::string& content, const std::filesystem::path& file,
                      "the scene sets no key: a scene states at least what it simulates, e.g. "
                      "[initial] u and v, [particles] fill or [time] t_end (docs/SCENES.md)");
   }
+  const toml::table file_root = root;
   const auto applied = apply_overrides(root, overrides);
-  const SceneReader reader(file.string(), root, applied);
+  const SceneReader reader(file.string(), root, applied, &file_root);
   reader.reject_unknown_keys();
   return read_scene(reader, file, check_layout);
 }
