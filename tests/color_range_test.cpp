@@ -212,6 +212,19 @@ TEST(AutoColorRange, PressureFloorIsAboutTheMedian) {
   EXPECT_LT(hi, 101.0);
 }
 
+// A sound wave's pressure swings by c^2 rho' = c^2 rho0 M (standing_wave.toml: c = 1,
+// rho0 = 1, M = 0.01, p = 1 +/- 0.01), twice Bernoulli's c^2 rho0 M^2 / 2 would not cover it.
+TEST(AutoColorRange, AcousticPressureFloorIsCSquaredRhoZeroM) {
+  AutoRangeInput in = auto_input(Quantity::pressure, 0.01, 1.0);
+  in.rest_density = 1.0;
+  in.compressive = 1.0;
+  const auto [lo, hi] = auto_color_range(std::vector<double>(100, 1.0), in);
+  EXPECT_LE(lo, 0.99);
+  EXPECT_GE(hi, 1.01);
+  EXPECT_GT(lo, 0.98);  // rounded outward by at most one unit of two significant digits
+  EXPECT_LT(hi, 1.02);
+}
+
 // Robust: one particle of 1000 far out (a splash) does not stretch the range.
 TEST(AutoColorRange, OneOutlierDoesNotStretchTheRange) {
   std::vector<double> values = linear_values(0.0, 1.0, 1000);

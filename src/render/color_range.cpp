@@ -163,16 +163,20 @@ std::pair<double, double> auto_color_range(std::vector<double> values, const Aut
   const double median = quantile(values, 0.5);
   // The flow's predicted variation (half-width), where its scales are known.
   const double mach = in.sound_speed > 0.0 ? in.flow_speed / in.sound_speed : 0.0;
-  const double density_half =
-      in.rest_density * std::max(mach * mach, std::clamp(in.compressive, 0.0, 1.0) * mach);
+  const double acoustic = std::clamp(in.compressive, 0.0, 1.0) * mach;  // rho' / rho0 of a wave
+  const double density_half = in.rest_density * std::max(mach * mach, acoustic);
   double centre = in.centre;
   if (!std::isfinite(centre)) {
     centre = q == Quantity::density ? in.rest_density : q == Quantity::pressure ? median : 0.0;
   }
   double floor_half = 0.0;  // about `centre` when symmetric, about the median otherwise
   if (q == Quantity::density) floor_half = density_half;
-  // Bernoulli's dynamic pressure rho0 U^2 / 2 (= c^2 rho0 M^2 / 2).
-  if (q == Quantity::pressure) floor_half = 0.5 * in.sound_speed * in.sound_speed * density_half;
+  // Bernoulli's dynamic pressure rho0 U^2 / 2 (= c^2 rho0 M^2 / 2), or a sound wave's
+  // c^2 rho' = c^2 rho0 M (p' = c^2 rho' for small rho', (S-15)).
+  if (q == Quantity::pressure) {
+    floor_half =
+        in.sound_speed * in.sound_speed * in.rest_density * std::max(0.5 * mach * mach, acoustic);
+  }
   if (q == Quantity::vorticity) floor_half = 2.0 * in.flow_speed / in.box_size;
   if (q == Quantity::speed) hi = std::max(hi, 1.1 * in.flow_speed);
   if (in.symmetric || q == Quantity::vorticity) {

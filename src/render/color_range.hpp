@@ -68,8 +68,8 @@ struct AutoRangeInput {
 /// - widened to the flow's predicted variation where the frame shows less (a flow started
 ///   uniform): density rho0 max(M^2, compressive M) either side (M = U / c: Bernoulli's
 ///   rho0 M^2 / 2, doubled for the noise a particle method adds as it runs; an acoustic
-///   start's rho0 M), pressure the dynamic pressure rho0 U^2 / 2
-///   that about the median, speed up to 1.1 U, vorticity +/- 2 U / box_size;
+///   start's rho0 M), pressure the dynamic pressure rho0 U^2 / 2 or an acoustic start's
+///   c^2 rho0 compressive M about the median, speed up to 1.1 U, vorticity +/- 2 U / box_size;
 /// - symmetric about the centre when asked (vorticity and diverging density always are);
 /// - ends rounded outward as rounded_color_range does. Always finite with min < max.
 std::pair<double, double> auto_color_range(std::vector<double> values, const AutoRangeInput& in);
