@@ -2,7 +2,8 @@
 // several particle counts: neighbour grid build, density pass, force pass, one whole step;
 // and the two pair sweeps alone in each instruction set's copy (pair_sweeps.hpp); and the
 // force pair sweep with continuity density for each kernel, with and without the density
-// diffusion (the new terms' cost per particle-pass).
+// diffusion, and with summation density for each viscous term (the new terms' cost per
+// particle-pass).
 //   sph_bench --benchmark_out=sph_bench.csv --benchmark_out_format=csv
 // Counters: items_per_second (particle-steps, or particle-passes, per second) and particles
 // (the lattice's actual count). Peak memory is measured by bench/end_to_end.py, one process
@@ -147,7 +148,7 @@ void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
                               .ay = p.ay.data(),
                               .density_rate = nullptr,
                               .heating = nullptr,
-                              .viscosity = false,
+                              .viscosity = sph::sweeps::Viscosity::none,
                               .continuity = false,
                               .uniform = true},
                              isa);
@@ -189,7 +190,7 @@ void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool di
                               .ay = p.ay.data(),
                               .density_rate = rate.data(),
                               .heating = heating.data(),
-                              .viscosity = false,
+                              .viscosity = sph::sweeps::Viscosity::none,
                               .continuity = true,
                               .uniform = true,
                               .kernel = kernel,
@@ -197,6 +198,47 @@ void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool di
                               .density_gradient_x = diffusion ? gradient.data() : nullptr,
                               .density_gradient_y = diffusion ? gradient.data() : nullptr,
                               .inverse_density = diffusion ? inverse.data() : nullptr});
+    benchmark::ClobberMemory();
+  }
+  report(state, n);
+}
+
+/// The force pair sweep with summation density, the Wendland C2 kernel and the viscous
+/// terms `viscosity` (alpha 0.5, beta 1; laminar nu 0.01, pair_sweeps.hpp) in the best
+/// instruction set's copy: what each viscous term costs per particle-pass.
+void BM_ViscousPairs(benchmark::State& state, sph::sweeps::Viscosity viscosity) {
+  const int threads = static_cast<int>(state.range(1));
+  Fixture f(state.range(0), threads);
+  sph::Particles& p = f.particles;
+  const std::size_t n = p.size();
+  std::vector<double> p_over_rho2(n), heating(n);
+  const double pb = f.model.eos.background_pressure();
+  for (std::size_t i = 0; i < n; ++i)
+    p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  for (auto _ : state) {
+    sph::sweeps::force_pairs({.grid = &f.grid,
+                              .threads = threads,
+                              .smoothing_length = f.model.kernel.smoothing_length(),
+                              .eta2 = 0.01,
+                              .alpha_c = 0.5 * f.model.sound_speed,
+                              .beta = 1.0,
+                              .kinematic_viscosity = 0.01,
+                              .x = p.x.data(),
+                              .y = p.y.data(),
+                              .vx = p.vx.data(),
+                              .vy = p.vy.data(),
+                              .mass = p.mass.data(),
+                              .density = p.density.data(),
+                              .p_over_rho2 = p_over_rho2.data(),
+                              .ax = p.ax.data(),
+                              .ay = p.ay.data(),
+                              .density_rate = nullptr,
+                              .heating = heating.data(),
+                              .viscosity = viscosity,
+                              .continuity = false,
+                              .uniform = true,
+                              .kernel = sph::KernelKind::wendland_c2},
+                             sph::sweeps::best_isa());
     benchmark::ClobberMemory();
   }
   report(state, n);
@@ -234,6 +276,11 @@ BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2_diffusion, sph::KernelKind::we
     ->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c4, sph::KernelKind::wendland_c4, false)
     ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ViscousPairs, inviscid, sph::sweeps::Viscosity::none)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ViscousPairs, artificial, sph::sweeps::Viscosity::artificial)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ViscousPairs, laminar, sph::sweeps::Viscosity::laminar)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ViscousPairs, both, sph::sweeps::Viscosity::both)->Apply(pair_sizes);
 
 }  // namespace
 

@@ -13,6 +13,20 @@ namespace {
 const Integrator kIntegrators[] = {Integrator::euler, Integrator::modified_euler,
                                    Integrator::predictor_corrector, Integrator::leapfrog};
 
+/// The viscous terms of a run: none, artificial (alpha 0.5, beta 1) or laminar (nu 0.01,
+/// Morris et al. 1997).
+enum class Viscous { none, artificial, laminar };
+const char* name_of(Viscous v) {
+  return v == Viscous::none ? "inviscid" : v == Viscous::artificial ? "artificial" : "laminar";
+}
+void set_viscosity(SimulationParams& params, Viscous v) {
+  if (v == Viscous::artificial) {
+    params.fluid.viscosity.alpha = 0.5;
+    params.fluid.viscosity.beta = 1.0;
+  }
+  if (v == Viscous::laminar) params.fluid.viscosity.kinematic = 0.01;
+}
+
 double momentum_scale(const Particles& p) {
   double s = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -21,20 +35,18 @@ double momentum_scale(const Particles& p) {
 }
 
 // Pair forces are antisymmetric, so total momentum is conserved to round-off by every
-// integrator, with and without viscosity, with either density method: the drift after 60
-// steps of a jittered multi-mode flow stays below 1e-13 of sum m |v|.
+// integrator, without viscosity, with the artificial and with the laminar one, with either
+// density method: the drift after 60 steps of a jittered multi-mode flow stays below 1e-13
+// of sum m |v|.
 TEST(Conservation, MomentumToRoundOffForEveryIntegrator) {
   for (const Integrator integrator : kIntegrators) {
-    for (const bool viscous : {false, true}) {
+    for (const Viscous viscous : {Viscous::none, Viscous::artificial, Viscous::laminar}) {
       for (const DensityMethod method : {DensityMethod::summation, DensityMethod::continuity}) {
         testing::State s = testing::lattice_state(1.0, 1.0, 0.04, testing::several_modes, 0.05);
         s.params.time.integrator = integrator;
         s.params.fluid.density = method;
         s.params.time.cfl = 0.1;  // explicit Euler amplifies sound modes: keep it bounded
-        if (viscous) {
-          s.params.fluid.viscosity.alpha = 0.5;
-          s.params.fluid.viscosity.beta = 1.0;
-        }
+        set_viscosity(s.params, viscous);
         Simulation sim(s.params, s.particles);
         const Diagnostics start = sim.diagnostics();
         const double scale = momentum_scale(sim.particles());
@@ -44,21 +56,21 @@ TEST(Conservation, MomentumToRoundOffForEveryIntegrator) {
         }
         const Diagnostics end = sim.diagnostics();
         EXPECT_LT(std::abs(end.momentum_x - start.momentum_x), 1e-13 * scale)
-            << to_string(integrator) << " viscous=" << viscous << " " << to_string(method);
+            << to_string(integrator) << " " << name_of(viscous) << " " << to_string(method);
         EXPECT_LT(std::abs(end.momentum_y - start.momentum_y), 1e-13 * scale)
-            << to_string(integrator) << " viscous=" << viscous << " " << to_string(method);
+            << to_string(integrator) << " " << name_of(viscous) << " " << to_string(method);
       }
     }
   }
 }
 
 struct EnergyRun {
-  double max_drift = 0.0;   ///< max |E(t) - E(0)| / KE(0)
-  double dissipated = 0.0;  ///< dissipated / KE(0) at the end
-  double kinetic_loss = 0.0;
+  double max_drift = 0.0;    ///< max |E(t) - E(0)| / KE(0)
+  double dissipated = 0.0;   ///< dissipated / KE(0) at the end
+  double min_heating = 0.0;  ///< the smallest heating rate of any step [energy/time]
 };
 
-EnergyRun energy_run(EquationOfState eos, DensityMethod method, bool viscous, int steps,
+EnergyRun energy_run(EquationOfState eos, DensityMethod method, Viscous viscous, int steps,
                      double background_pressure) {
   testing::State s = testing::lattice_state(1.0, 1.0, 0.025, testing::several_modes);
   s.params.fluid.sound_speed = 10.0;
@@ -67,10 +79,7 @@ EnergyRun energy_run(EquationOfState eos, DensityMethod method, bool viscous, in
   s.params.fluid.gamma = eos == EquationOfState::tait ? 7.0 : 1.0;
   s.params.time.integrator = Integrator::leapfrog;
   s.params.fluid.density = method;
-  if (viscous) {
-    s.params.fluid.viscosity.alpha = 0.5;
-    s.params.fluid.viscosity.beta = 1.0;
-  }
+  set_viscosity(s.params, viscous);
   Simulation sim(s.params, s.particles);
   const Diagnostics start = sim.diagnostics();
   EnergyRun run;
@@ -84,6 +93,8 @@ EnergyRun energy_run(EquationOfState eos, DensityMethod method, bool viscous, in
     run.max_drift = std::max(run.max_drift,
                              std::abs(d.total_energy - start.total_energy) / start.kinetic_energy);
     run.dissipated = d.dissipated_energy / start.kinetic_energy;
+    run.min_heating =
+        k == 0 ? sim.state().heating_rate : std::min(run.min_heating, sim.state().heating_rate);
   }
   return run;
 }
@@ -93,33 +104,44 @@ struct EnergyCase {
   DensityMethod method;
   double background_pressure;
   double bound;          ///< on the inviscid run's max |E(t) - E(0)| / KE(0)
-  double viscous_bound;  ///< the same with viscosity
+  double viscous_bound;  ///< the same with artificial viscosity
+  double laminar_bound;  ///< the same with laminar viscosity
 };
 
 // Leapfrog conserves E = KE + U_internal + E_dissipated over 400 steps (t = 0.3, Mach ~ 0.1,
-// 40 x 40 particles, cfl 0.25), with and without artificial viscosity, to a bound per case
-// of 2-3 times its measured drift (of KE0): inviscid / viscous 1.9e-3 / 1.5e-3
-// (isothermal), 6.5e-5 / 1.3e-4 (isothermal with pb = c^2 rho0, whose energy includes
-// pb (1/rho - 1/rho0)), 6.5e-5 / 1.3e-4 (Tait), 9.1e-4 / 2.4e-4 (Tait, continuity). With
-// viscosity the dissipated term is a real share of the budget (measured 0.45-1.2 of KE0,
-// at least 5 times the drift), so the closure is what is tested.
+// 40 x 40 particles, cfl 0.25), without viscosity, with the artificial and with the laminar
+// one (nu = 0.01, Morris et al. 1997), to a bound per case of 2-3 times its measured drift
+// (of KE0): inviscid / artificial / laminar 1.9e-3 / 1.5e-3 / 1.5e-3 (isothermal),
+// 6.5e-5 / 1.3e-4 / 1.1e-4 (isothermal with pb = c^2 rho0, whose energy includes
+// pb (1/rho - 1/rho0)), 6.5e-5 / 1.3e-4 / 1.1e-4 (Tait), 9.1e-4 / 2.4e-4 / 4.6e-4 (Tait,
+// continuity). With viscosity the dissipated term is a real share of the budget (measured
+// 0.45-1.2 of KE0, at least 5 times the drift), so the closure is what is tested; the
+// laminar heating rate is >= 0 at every step (measured >= 0.12).
 // Not covered: continuity density with the isothermal EOS, whose large background
 // pressure c^2 rho0 gives a 18% drift at cfl 0.25 that falls as dt^2 (VALIDATION.md).
 TEST(Conservation, LeapfrogConservesTotalEnergy) {
   for (const EnergyCase c :
-       {EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 0.0, 5e-3, 4e-3},
-        EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 100.0, 2e-4, 3e-4},
-        EnergyCase{EquationOfState::tait, DensityMethod::summation, 0.0, 2e-4, 3e-4},
-        EnergyCase{EquationOfState::tait, DensityMethod::continuity, 0.0, 2e-3, 6e-4}}) {
+       {EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 0.0, 5e-3, 4e-3, 4e-3},
+        EnergyCase{EquationOfState::isothermal, DensityMethod::summation, 100.0, 2e-4, 3e-4, 3e-4},
+        EnergyCase{EquationOfState::tait, DensityMethod::summation, 0.0, 2e-4, 3e-4, 3e-4},
+        EnergyCase{EquationOfState::tait, DensityMethod::continuity, 0.0, 2e-3, 6e-4, 1.2e-3}}) {
     const std::string label =
         std::string(to_string(c.eos)) + " " + std::string(to_string(c.method));
-    const EnergyRun inviscid = energy_run(c.eos, c.method, false, 400, c.background_pressure);
+    const EnergyRun inviscid =
+        energy_run(c.eos, c.method, Viscous::none, 400, c.background_pressure);
     EXPECT_LT(inviscid.max_drift, c.bound) << label;
     EXPECT_EQ(inviscid.dissipated, 0.0);
-    const EnergyRun viscous = energy_run(c.eos, c.method, true, 400, c.background_pressure);
+    const EnergyRun viscous =
+        energy_run(c.eos, c.method, Viscous::artificial, 400, c.background_pressure);
     EXPECT_LT(viscous.max_drift, c.viscous_bound) << label;
     EXPECT_GT(viscous.dissipated, 0.2) << label;
     EXPECT_LT(viscous.max_drift, 0.2 * viscous.dissipated) << label;
+    const EnergyRun laminar =
+        energy_run(c.eos, c.method, Viscous::laminar, 400, c.background_pressure);
+    EXPECT_LT(laminar.max_drift, c.laminar_bound) << label;
+    EXPECT_GT(laminar.dissipated, 0.2) << label;
+    EXPECT_GE(laminar.min_heating, 0.0) << label;  // every pair loses energy: K |v_ij|^2 <= 0
+    EXPECT_LT(laminar.max_drift, 0.2 * laminar.dissipated) << label;
   }
 }
 

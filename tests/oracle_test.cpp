@@ -1,7 +1,8 @@
 // Physical facts of the core checked against answers worked out here, not by the code under
 // test: an exact translation in a non-square periodic box, each integrator's closed-form
 // amplification factor on a linear sound mode, and the pair terms of the momentum equation
-// (pressure, EOS, artificial viscosity, wall force) computed by hand for two particles.
+// (pressure, EOS, artificial and laminar viscosity, wall force) computed by hand for two
+// particles.
 // scripts/mutation-check.sh lists the small bugs these tests are meant to catch.
 #include <gtest/gtest.h>
 
@@ -399,6 +400,49 @@ TEST(Oracle, ViscosityOfARecedingPairIsZero) {
   const Evaluated viscous = evaluated(params, pair, 0);
   EXPECT_EQ(viscous.ax, inviscid.ax);
   EXPECT_EQ(viscous.ay, inviscid.ay);
+}
+
+/// K_01 of the laminar viscosity (Morris, Fox & Zhu 1997 eq. 8 with mu = rho nu) by hand:
+/// nu (rho_0 + rho_1) (r_01 . grad_0 W_01) / (rho_0 rho_1 (r^2 + eta_l^2 h^2)).
+double hand_laminar(const Pair& pair, const SimulationParams& params) {
+  const double h = params.smoothing_length;
+  const double dx = pair.x[0] - pair.x[1], dy = pair.y[0] - pair.y[1];
+  const auto grad = hand_gradient(pair, h);
+  const double rho0 = hand_density(pair, h, 0), rho1 = hand_density(pair, h, 1);
+  return params.fluid.viscosity.kinematic * (rho0 + rho1) * (dx * grad[0] + dy * grad[1]) /
+         (rho0 * rho1 * (dx * dx + dy * dy + params.fluid.viscosity.laminar_eta2 * h * h));
+}
+
+// The laminar viscosity of a pair, approaching and receding alike (it acts on any relative
+// motion, sideways too): the difference of each particle's acceleration with and without
+// it is +m_1 K v_01 on particle 0 and -m_0 K v_01 on particle 1, K < 0 by hand (so both
+// slow down relative to each other, and m_0 a_0 + m_1 a_1 = 0), and the heating rate is
+// -m_0 m_1 K |v_01|^2 > 0. Equal and unequal masses; to 1e-12 of the viscous term
+// (measured: 1.4e-14 of it, the round-off of the pressure part that the difference
+// cancels); the heating to 1e-13 relative (measured: below 1e-15).
+TEST(Oracle, LaminarViscosityOfAPairIsTheHandComputedMorrisTerm) {
+  for (const double speed : {0.6, -0.6}) {
+    for (const double mass_1 : {0.004, 0.006}) {
+      const Pair pair = pair_at(speed, -speed, mass_1);
+      SimulationParams params = pair_params();
+      const Evaluated inviscid[2] = {evaluated(params, pair, 0), evaluated(params, pair, 1)};
+      params.fluid.viscosity.kinematic = 0.05;
+      params.fluid.viscosity.laminar_eta2 = 0.02;  // not the default: the sweep must read it
+      const double k = hand_laminar(pair, params);
+      ASSERT_LT(k, 0.0);
+      const double dvx = pair.vx[0] - pair.vx[1], dvy = pair.vy[0] - pair.vy[1];
+      const Evaluated viscous[2] = {evaluated(params, pair, 0), evaluated(params, pair, 1)};
+      const double scale = std::abs(k) * std::hypot(dvx, dvy) * 0.006;
+      SCOPED_TRACE(::testing::Message() << "speed " << speed << ", mass " << mass_1);
+      EXPECT_NEAR(viscous[0].ax - inviscid[0].ax, pair.m[1] * k * dvx, 1e-12 * scale);
+      EXPECT_NEAR(viscous[0].ay - inviscid[0].ay, pair.m[1] * k * dvy, 1e-12 * scale);
+      EXPECT_NEAR(viscous[1].ax - inviscid[1].ax, -pair.m[0] * k * dvx, 1e-12 * scale);
+      EXPECT_NEAR(viscous[1].ay - inviscid[1].ay, -pair.m[0] * k * dvy, 1e-12 * scale);
+      const Simulation sim(params, particles_of(pair));
+      const double heating = -pair.m[0] * pair.m[1] * k * (dvx * dvx + dvy * dvy);
+      EXPECT_NEAR(sim.state().heating_rate, heating, 1e-13 * heating);
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------

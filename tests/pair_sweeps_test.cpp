@@ -58,13 +58,14 @@ struct Extras {
   const std::vector<double>* gradient = nullptr;
   const std::vector<double>* inverse_density = nullptr;
 };
-ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uniform, int threads,
-                     sweeps::Isa isa, const Extras& extras = {}) {
+ForceSums force_sums(const Inputs& in, sweeps::Viscosity viscosity, bool continuity, bool uniform,
+                     int threads, sweeps::Isa isa, const Extras& extras = {}) {
   const Particles& p = in.s.particles;
   const std::size_t n = p.size();
   ForceSums out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
                 std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
-  // Monaghan's alpha = 0.5, beta = 1, eta^2 = 0.01 and c = 10 (the scenes' sound speed).
+  // Monaghan's alpha = 0.5, beta = 1, eta^2 = 0.01 and c = 10 (the scenes' sound speed);
+  // the laminar nu = 0.01 (taylor_green_viscous.toml's).
   sweeps::force_pairs(
       {.grid = &in.grid,
        .threads = threads,
@@ -72,6 +73,7 @@ ForceSums force_sums(const Inputs& in, bool viscosity, bool continuity, bool uni
        .eta2 = 0.01,
        .alpha_c = 0.5 * 10.0,
        .beta = 1.0,
+       .kinematic_viscosity = 0.01,
        .x = p.x.data(),
        .y = p.y.data(),
        .vx = p.vx.data(),
@@ -106,9 +108,10 @@ TEST(PairSweeps, BaselineIsAlwaysAvailableAndAvxTwoIsPreferred) {
   }
 }
 
-// Every variant of both sweeps (equal and unequal masses; with and without viscosity and
-// continuity density), on 1 and 2 threads: the AVX2 copy's sums equal the baseline's bit
-// for bit, and are not all zero (the sweep ran). ~1700 particles.
+// Every variant of both sweeps (equal and unequal masses; no viscosity, artificial, laminar
+// and both; with and without continuity density), on 1 and 2 threads: the AVX2 copy's sums
+// equal the baseline's bit for bit, and are not all zero (the sweep ran); each viscous term
+// heats (the flow is not rigid) and changes the accelerations. ~1700 particles.
 TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
   if (!sweeps::available(sweeps::Isa::avx2)) {
     GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
@@ -120,13 +123,15 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
       const std::vector<double> base = density_sums(in, equal, threads, Isa::baseline);
       EXPECT_TRUE(same_bits(base, density_sums(in, equal, threads, Isa::avx2)));
       EXPECT_GT(base[0], 1.0);  // 1 on entry, plus the neighbours' m f(q) > 0
-      for (const bool viscosity : {false, true}) {
+      using sweeps::Viscosity;
+      for (const Viscosity viscosity :
+           {Viscosity::none, Viscosity::artificial, Viscosity::laminar, Viscosity::both}) {
         for (const bool continuity : {false, true}) {
           const ForceSums a = force_sums(in, viscosity, continuity, equal, threads, Isa::baseline);
           const ForceSums b = force_sums(in, viscosity, continuity, equal, threads, Isa::avx2);
           SCOPED_TRACE(::testing::Message()
-                       << "equal masses " << equal << ", viscosity " << viscosity << ", continuity "
-                       << continuity << ", threads " << threads);
+                       << "equal masses " << equal << ", viscosity " << static_cast<int>(viscosity)
+                       << ", continuity " << continuity << ", threads " << threads);
           EXPECT_TRUE(same_bits(a.ax, b.ax));
           EXPECT_TRUE(same_bits(a.ay, b.ay));
           EXPECT_TRUE(same_bits(a.rate, b.rate));
@@ -138,8 +143,21 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
           double heat = 0.0;
           for (const double v : a.heat)
             heat += v;
-          if (viscosity) {
+          if (viscosity != Viscosity::none) {
             EXPECT_GT(heat, 0.0);  // the compressing flow heats
+            const ForceSums inviscid =
+                force_sums(in, Viscosity::none, continuity, equal, threads, Isa::baseline);
+            EXPECT_FALSE(same_bits(a.ax, inviscid.ax));
+          }
+          if (viscosity == Viscosity::both) {
+            // Both terms heat: more than either alone.
+            for (const Viscosity one : {Viscosity::artificial, Viscosity::laminar}) {
+              const ForceSums part = force_sums(in, one, continuity, equal, threads, Isa::baseline);
+              double part_heat = 0.0;
+              for (const double v : part.heat)
+                part_heat += v;
+              EXPECT_GT(heat, part_heat);
+            }
           }
         }
       }
@@ -148,8 +166,8 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
 }
 
 // The Wendland kernels and the density diffusion (with gradients and a hydrostatic part)
-// give the baseline's bits too, for every kernel, with and without viscosity, equal and
-// unequal masses, on 1 and 2 threads; the diffusion changes the rate and heats.
+// give the baseline's bits too, for every kernel, with no, artificial or laminar viscosity,
+// equal and unequal masses, on 1 and 2 threads; the diffusion changes the rate and heats.
 TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
   if (!sweeps::available(sweeps::Isa::avx2)) {
     GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
@@ -167,7 +185,8 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
       for (const int threads : {1, 2}) {
         EXPECT_TRUE(same_bits(density_sums(in, equal, threads, Isa::baseline, kernel),
                               density_sums(in, equal, threads, Isa::avx2, kernel)));
-        for (const bool viscosity : {false, true}) {
+        for (const sweeps::Viscosity viscosity :
+             {sweeps::Viscosity::none, sweeps::Viscosity::artificial, sweeps::Viscosity::laminar}) {
           for (const double diffusion : {0.0, 0.004}) {
             const Extras extras{kernel, diffusion, diffusion != 0.0 ? &gradient : nullptr,
                                 diffusion != 0.0 ? &inverse : nullptr};
@@ -176,8 +195,8 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
             const ForceSums b = force_sums(in, viscosity, true, equal, threads, Isa::avx2, extras);
             SCOPED_TRACE(::testing::Message()
                          << "equal masses " << equal << ", kernel " << static_cast<int>(kernel)
-                         << ", viscosity " << viscosity << ", diffusion " << diffusion
-                         << ", threads " << threads);
+                         << ", viscosity " << static_cast<int>(viscosity) << ", diffusion "
+                         << diffusion << ", threads " << threads);
             EXPECT_TRUE(same_bits(a.ax, b.ax));
             EXPECT_TRUE(same_bits(a.ay, b.ay));
             EXPECT_TRUE(same_bits(a.rate, b.rate));

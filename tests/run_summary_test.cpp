@@ -155,9 +155,10 @@ TEST(RunSummary, KeysInTheirOrder) {
   std::vector<std::string> terms;
   for (const auto& item : j["active_terms"].items())
     terms.push_back(item.key());
-  EXPECT_EQ(terms, (std::vector<std::string>{"pressure", "artificial_viscosity",
-                                             "continuity_density", "adaptive_time_step", "walls",
-                                             "gravity", "particle_shifting"}));
+  EXPECT_EQ(terms,
+            (std::vector<std::string>{"pressure", "artificial_viscosity", "laminar_viscosity",
+                                      "continuity_density", "adaptive_time_step", "walls",
+                                      "gravity", "particle_shifting"}));
   EXPECT_EQ(j["active_terms"]["pressure"], true);
   EXPECT_EQ(j["active_terms"]["walls"], true);
   EXPECT_EQ(j["active_terms"]["gravity"], false);

@@ -68,6 +68,8 @@ void expect_same_scene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.sim.fluid.viscosity.alpha, b.sim.fluid.viscosity.alpha);
   EXPECT_EQ(a.sim.fluid.viscosity.beta, b.sim.fluid.viscosity.beta);
   EXPECT_EQ(a.sim.fluid.viscosity.eta2, b.sim.fluid.viscosity.eta2);
+  EXPECT_EQ(a.sim.fluid.viscosity.kinematic, b.sim.fluid.viscosity.kinematic);
+  EXPECT_EQ(a.sim.fluid.viscosity.laminar_eta2, b.sim.fluid.viscosity.laminar_eta2);
   EXPECT_EQ(a.sim.time.integrator, b.sim.time.integrator);
   EXPECT_EQ(a.sim.time.cfl, b.sim.time.cfl);
   EXPECT_EQ(a.sim.time.adaptive, b.sim.time.adaptive);
@@ -134,10 +136,11 @@ TEST_P(ShippedScene, LoadsWithItsName) {
   EXPECT_EQ(scene.name, GetParam());
   EXPECT_FALSE(scene.description.empty());
   EXPECT_EQ(scene.source, scene_path(GetParam()));
-  // The assignment's fluid in the periodic box: inviscid and isothermal (the wall scenes,
-  // with a closed axis, choose their own).
+  // The assignment's fluid in the periodic box: no artificial viscosity, and isothermal (the
+  // wall scenes, with a closed axis, choose their own; a physical viscosity is the fluid's,
+  // as in taylor_green_viscous).
   if (scene.sim.domain.periodic_x && scene.sim.domain.periodic_y) {
-    EXPECT_FALSE(scene.sim.fluid.viscosity.active());
+    EXPECT_FALSE(scene.sim.fluid.viscosity.artificial());
     EXPECT_EQ(scene.sim.fluid.eos, sph::EquationOfState::isothermal);
   }
 }
@@ -626,6 +629,10 @@ const std::vector<ErrorCase> error_cases{
     {"alpha_negative", "[fluid.viscosity]\nalpha = -0.5\n", 2, "fluid.viscosity.alpha", ">= 0"},
     {"beta_negative", "[fluid.viscosity]\nbeta = -1\n", 2, "fluid.viscosity.beta", ">= 0"},
     {"eta2_zero", "[fluid.viscosity]\neta2 = 0\n", 2, "fluid.viscosity.eta2", "> 0"},
+    {"nu_negative", "[fluid.viscosity]\nnu = -0.01\n", 2, "fluid.viscosity.nu", "must be >= 0"},
+    {"nu_not_a_number", "[fluid.viscosity]\nnu = \"0.01\"\n", 2, "fluid.viscosity.nu",
+     "expected a number"},
+    {"nu_eta2_zero", "[fluid.viscosity]\nnu_eta2 = 0\n", 2, "fluid.viscosity.nu_eta2", "> 0"},
     // [particles]
     {"lattice_unknown", "[particles]\nlattice = \"triangle\"\n", 2, "particles.lattice",
      "not one of square | hex"},

@@ -40,6 +40,7 @@ nlohmann::ordered_json run_summary_json(const RunSummary& s) {
   nlohmann::ordered_json& terms = j["active_terms"];
   terms["pressure"] = true;  // every run has the pressure term; the key stays for readers
   terms["artificial_viscosity"] = s.terms.artificial_viscosity;
+  terms["laminar_viscosity"] = s.terms.laminar_viscosity;
   terms["continuity_density"] = s.terms.continuity_density;
   terms["adaptive_time_step"] = s.terms.adaptive_time_step;
   terms["walls"] = s.terms.walls;

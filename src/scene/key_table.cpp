@@ -537,6 +537,17 @@ std::vector<Key> domain_and_fluid_keys() {
       core_number(
           "fluid.viscosity.eta2", [](auto& s) -> auto& { return s.sim.fluid.viscosity.eta2; },
           "fluid.viscosity.eta2", "-", "eta^2 of mu_ij (S-21), in units of h^2"),
+      core_number(
+          "fluid.viscosity.nu", [](auto& s) -> auto& { return s.sim.fluid.viscosity.kinematic; },
+          "fluid.viscosity.kinematic", "length^2/time",
+          "kinematic viscosity nu of the laminar term (Morris, Fox & Zhu 1997), mu = rho nu; "
+          "0 = off; fluid-fluid pairs only (free slip at (S-22) walls)"),
+      core_number(
+          "fluid.viscosity.nu_eta2",
+          [](auto& s) -> auto& { return s.sim.fluid.viscosity.laminar_eta2; },
+          "fluid.viscosity.laminar_eta2", "-",
+          "singularity guard of the laminar term, r^2 + nu_eta2 h^2 (Morris et al. 1997: 0.01); "
+          "it lowers the viscosity by ~1.6 % with 0.01, 0.17 % with 0.001 (Wendland C2)"),
   };
   // The core's rules that tie these to other keys (check_fields).
   at(keys, "fluid.gamma").rule += "; > 1 with tait";

@@ -108,6 +108,8 @@ constexpr std::array rules{
     FieldRule{"fluid.viscosity.beta", non_negative, [](const SimulationParams& p) { return p.fluid.viscosity.beta; }},
     FieldRule{"fluid.diffusion.delta", Bound{0.0, 1.0, false, true}, [](const SimulationParams& p) { return p.fluid.diffusion.delta; }},
     FieldRule{"fluid.viscosity.eta2", positive, [](const SimulationParams& p) { return p.fluid.viscosity.eta2; }},
+    FieldRule{"fluid.viscosity.kinematic", non_negative, [](const SimulationParams& p) { return p.fluid.viscosity.kinematic; }},
+    FieldRule{"fluid.viscosity.laminar_eta2", positive, [](const SimulationParams& p) { return p.fluid.viscosity.laminar_eta2; }},
     FieldRule{"smoothing_length", positive, [](const SimulationParams& p) { return p.smoothing_length; }},
     FieldRule{"walls.strength", positive, [](const SimulationParams& p) { return p.walls.strength; }, true},
     FieldRule{"walls.cutoff", positive, [](const SimulationParams& p) { return p.walls.cutoff; }, true},

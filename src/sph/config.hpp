@@ -54,12 +54,31 @@ struct Domain {
   bool periodic_y = true;  ///< minimum image along y; false: closed along y (walls)
 };
 
-/// Monaghan (1992) artificial viscosity, (S-20, S-21). alpha = beta = 0 switches it off.
+/// The viscous terms of the momentum equation, each off unless set:
+/// - Monaghan (1992) artificial viscosity, (S-20, S-21); alpha = beta = 0 switches it off;
+/// - laminar (physical) viscosity of kinematic viscosity nu, Morris, Fox & Zhu (1997)
+///   eq. 8 in the form of METHOD-NEXT.md "Laminar viscosity" with mu = rho nu:
+///       (dv_i/dt)_visc = sum_j m_j (mu_i + mu_j) (r_ij . grad_i W_ij)
+///                        / (rho_i rho_j (r^2 + eta_l^2 h^2)) v_ij,
+///   Morris et al.'s guard eta_l^2 = 0.01 by default,
+///   pairwise antisymmetric (momentum exact), its power counted as dissipated energy.
+///   nu = 0 switches it off. It acts between fluid particles only: the (S-22) walls do not
+///   feel it (a free-slip wall).
 struct ViscosityParams {
-  double alpha = 0.0;  ///< linear (bulk) coefficient [-]
-  double beta = 0.0;   ///< quadratic (von Neumann-Richtmyer) coefficient [-]
-  double eta2 = 0.01;  ///< eta^2, singularity guard in mu_ij, in units of h^2 [-]
-  bool active() const { return alpha != 0.0 || beta != 0.0; }
+  double alpha = 0.0;      ///< linear (bulk) coefficient [-]
+  double beta = 0.0;       ///< quadratic (von Neumann-Richtmyer) coefficient [-]
+  double eta2 = 0.01;      ///< eta^2, singularity guard in mu_ij, in units of h^2 [-]
+  double kinematic = 0.0;  ///< nu of the laminar term [length^2/time]; 0 = off
+  /// eta_l^2, the laminar term's singularity guard, in units of h^2 [-]. It lowers the
+  /// viscosity a pair at distance r feels by r^2 / (r^2 + eta_l^2 h^2): in the continuum, by
+  /// 1.6 % for Wendland C2 with 0.01 (0.17 % with 0.001), whatever h/dx.
+  double laminar_eta2 = 0.01;
+  /// Whether the artificial viscosity (S-20, S-21) acts.
+  bool artificial() const { return alpha != 0.0 || beta != 0.0; }
+  /// Whether the laminar viscosity (Morris et al. 1997) acts.
+  bool laminar() const { return kinematic != 0.0; }
+  /// Whether either acts.
+  bool active() const { return artificial() || laminar(); }
 };
 
 /// The initial density of the continuity method (S-3); summation density (S-11) is

@@ -222,7 +222,12 @@ void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& gr
 }
 
 double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
-  const bool viscosity = model_.viscosity.active();
+  const ViscosityParams& viscous = model_.viscosity;
+  const bool viscosity = viscous.active();
+  const sweeps::Viscosity viscous_terms =
+      viscous.artificial()
+          ? (viscous.laminar() ? sweeps::Viscosity::both : sweeps::Viscosity::artificial)
+          : (viscous.laminar() ? sweeps::Viscosity::laminar : sweeps::Viscosity::none);
   const bool continuity = model_.density_method == DensityMethod::continuity;
   const bool diffusion = continuity && model_.diffusion.active();
   const auto n = static_cast<std::int64_t>(grid.cell_start().back());
@@ -253,6 +258,8 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                        .eta2 = model_.viscosity.eta2,
                        .alpha_c = model_.viscosity.alpha * model_.sound_speed,
                        .beta = model_.viscosity.beta,
+                       .kinematic_viscosity = model_.viscosity.kinematic,
+                       .laminar_eta2 = model_.viscosity.laminar_eta2,
                        .x = p.x.data(),
                        .y = p.y.data(),
                        .vx = p.vx.data(),
@@ -264,7 +271,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                        .ay = ay,
                        .density_rate = density_rate,
                        .heating = heating,
-                       .viscosity = viscosity,
+                       .viscosity = viscous_terms,
                        .continuity = continuity,
                        .uniform = uniform,
                        .kernel = model_.kernel.kind(),

@@ -56,11 +56,13 @@ class ForceEvaluator {
   /// not touched. Density by (S-11) (summation) or pressure from the integrated density
   /// (continuity), then accelerations and, for continuity, d rho/dt. Returns the heating
   /// rate: of artificial viscosity dE/dt = (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij
-  /// (>= 0), and with density diffusion minus the rate sum_i m_i (du/drho)_i D_i at which the
-  /// diffusion changes the internal energy (so total_energy counts it as dissipated).
+  /// (>= 0), of laminar viscosity -(1/2) sum_i sum_j m_i m_j K_ij |v_ij|^2 (>= 0, K_ij of
+  /// sweeps::ForcePairs::kinematic_viscosity), and with density diffusion minus the rate sum_i m_i
+  /// (du/drho)_i D_i at which the diffusion changes the internal energy (so total_energy counts it
+  /// as dissipated).
   double evaluate(Particles& particles, const NeighborGrid& grid);
 
-  /// Whether evaluate() reads the velocities (artificial viscosity, continuity density).
+  /// Whether evaluate() reads the velocities (viscosity, continuity density).
   bool reads_velocity() const {
     return model_.viscosity.active() || model_.density_method == DensityMethod::continuity;
   }

@@ -30,6 +30,15 @@ struct DensityPairs {
   KernelKind kernel = KernelKind::cubic_spline;  ///< f(q) of W = sigma/h^2 f(q)
 };
 
+/// The viscous terms of a force sweep (ViscosityParams): each variant is its own compiled
+/// loop, so a sweep without a term does none of its work.
+enum class Viscosity : std::uint8_t {
+  none,
+  artificial,  ///< Pi_ij (S-20, S-21)
+  laminar,     ///< Morris, Fox & Zhu (1997), ForcePairs::kinematic_viscosity
+  both,        ///< artificial and laminar
+};
+
 /// The momentum equation's pair terms, each pair once (ForceEvaluator::force_sweep): adds
 /// to ax, ay (and density_rate; heating is set) the sums of the pairs, with m = 1 for all
 /// when `uniform`. The arrays are zero on entry.
@@ -40,6 +49,12 @@ struct ForcePairs {
   double eta2;     ///< Pi_ij's eta^2 (S-21)
   double alpha_c;  ///< alpha c (S-20)
   double beta;     ///< beta (S-20)
+  /// nu of the laminar viscosity (Morris et al. 1997, ViscosityParams), with mu = rho nu:
+  ///   a_i += m_j K v_ij,  a_j -= m_i K v_ij,
+  ///   K = nu (rho_i + rho_j) (r_ij . grad_i W_ij) / (rho_i rho_j (r^2 + eta_l^2 h^2)) <= 0,
+  /// and the heating gains -m_i m_j K |v_ij|^2 >= 0, the power the pair loses.
+  double kinematic_viscosity = 0.0;
+  double laminar_eta2 = 0.01;  ///< eta_l^2 (Morris et al. 1997: 0.01)
   const double* x;
   const double* y;
   const double* vx;
@@ -51,7 +66,7 @@ struct ForcePairs {
   double* ay;
   double* density_rate;  ///< continuity only
   double* heating;       ///< viscosity or diffusion
-  bool viscosity;
+  Viscosity viscosity;
   bool continuity;
   bool uniform;
   KernelKind kernel = KernelKind::cubic_spline;  ///< grad W of W = sigma/h^2 f(q)

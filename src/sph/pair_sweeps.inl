@@ -252,10 +252,14 @@ void density_impl(const DensityPairs& in) {
 ///   a_i -= m_j T g,  a_j += m_i T g       (Monaghan 1992 eq. 3.3; grad_j W_ji = -g),
 /// which conserves momentum pair by pair, and for continuity density (S-3)
 ///   d rho_i/dt += m_j v_ij . g,  d rho_j/dt += m_i v_ij . g   (v_ji . grad_j W_ji = v_ij . g),
-/// and with kDiffusion (continuity only) the density diffusion of ForcePairs::diffusion.
-template <class Shape, bool kViscosity, bool kContinuity, bool kDiffusion, bool kUniform>
+/// with kDiffusion (continuity only) the density diffusion of ForcePairs::diffusion, and
+/// the viscous terms of kViscous (ForcePairs::viscosity).
+template <class Shape, Viscosity kViscous, bool kContinuity, bool kDiffusion, bool kUniform>
 void force_impl(const ForcePairs& in) {
   static_assert(kContinuity || !kDiffusion);
+  constexpr bool kArtificial = kViscous == Viscosity::artificial || kViscous == Viscosity::both;
+  constexpr bool kLaminar = kViscous == Viscosity::laminar || kViscous == Viscosity::both;
+  constexpr bool kViscosity = kArtificial || kLaminar;
   const double h = in.smoothing_length;
   const double inv_h = 1.0 / h;
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
@@ -268,6 +272,9 @@ void force_impl(const ForcePairs& in) {
   const double eta2_h2 = in.eta2 * h * h;
   const double alpha_c = in.alpha_c;
   const double beta = in.beta;
+  const double nu = in.kinematic_viscosity;
+  // Morris et al. (1997) eq. 8's singularity guard eta_l^2 h^2 (theirs: 0.01 h^2).
+  const double laminar_guard = in.laminar_eta2 * h * h;
   const double *x = in.x, *y = in.y, *vx = in.vx, *vy = in.vy, *mass = in.mass;
   const double *density = in.density, *p_over_rho2 = in.p_over_rho2;
   double* __restrict ax = in.ax;
@@ -302,9 +309,24 @@ void force_impl(const ForcePairs& in) {
                       T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
                       if constexpr (kViscosity || kContinuity) {
                         const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
-                        const T v_dot_r = dvx * dx + dvy * dy;
-                        const T v_dot_grad = f * v_dot_r;
-                        if constexpr (kViscosity) {
+                        [[maybe_unused]] const T v_dot_r = dvx * dx + dvy * dy;
+                        [[maybe_unused]] const T v_dot_grad = f * v_dot_r;
+                        if constexpr (kLaminar) {
+                          // Morris, Fox & Zhu (1997) eq. 8 with mu = rho nu (ForcePairs::
+                          // kinematic_viscosity): K v_ij with r_ij . grad_i W_ij = f r^2,
+                          // K = nu (rho_i + rho_j) f r^2 / (rho_i rho_j (r^2 + eta_l^2 h^2)) <= 0,
+                          // equal and opposite on i and j; the pair loses -m_i m_j K |v_ij|^2.
+                          const T rhoj = load<T>(density + j);
+                          const T k = nu * (rhoi + rhoj) * (f * r2) /
+                                      ((rhoi * rhoj) * (r2 + laminar_guard));
+                          const T kvx = k * dvx, kvy = k * dvy;
+                          sums.ax += mj * kvx;
+                          sums.ay += mj * kvy;
+                          store(ax + j, load<T>(ax + j) - mi * kvx);
+                          store(ay + j, load<T>(ay + j) - mi * kvy);
+                          sums.heat -= mj * (kvx * dvx + kvy * dvy);
+                        }
+                        if constexpr (kArtificial) {
                           // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
                           // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
                           const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
@@ -349,7 +371,7 @@ void force_impl(const ForcePairs& in) {
             density_rate[i] += sum_of(vector_sums, &Sums::rate) + scalar_sums.rate;
           }
           // Each pair once: sum_i m_i sum_(j forward) m_j Pi_ij v_ij . g is the whole
-          // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij.
+          // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij (likewise the laminar term's).
           [[maybe_unused]] const double sum_heat =
               sum_of(vector_sums, &Sums::heat) + scalar_sums.heat;
           if constexpr (kViscosity || kDiffusion) heating[i] = mi * sum_heat;
@@ -367,6 +389,23 @@ void with_flag(bool flag, F&& f) {
   }
 }
 
+/// f(std::integral_constant<Viscosity, v>) for the run-time `v`.
+template <class F>
+void with_viscosity(Viscosity v, F&& f) {
+  using C = std::integral_constant<Viscosity, Viscosity::none>;
+  switch (v) {
+    case Viscosity::artificial:
+      return f(std::integral_constant<Viscosity, Viscosity::artificial>{});
+    case Viscosity::laminar:
+      return f(std::integral_constant<Viscosity, Viscosity::laminar>{});
+    case Viscosity::both:
+      return f(std::integral_constant<Viscosity, Viscosity::both>{});
+    case Viscosity::none:
+      break;
+  }
+  f(C{});
+}
+
 }  // namespace
 
 void density_pairs(const DensityPairs& in) {
@@ -380,9 +419,10 @@ void force_pairs(const ForcePairs& in) {
   // The variants: no continuity, continuity, continuity with diffusion.
   const int density_terms = in.continuity ? (in.diffusion != 0.0 ? 2 : 1) : 0;
   with_shape(in.kernel, [&](auto shape) {
-    with_flag(in.viscosity, [&](auto viscous) {
+    with_viscosity(in.viscosity, [&](auto viscous) {
       with_flag(in.uniform, [&](auto uniform) {
-        constexpr bool kViscous = decltype(viscous)::value, kUniform = decltype(uniform)::value;
+        constexpr Viscosity kViscous = decltype(viscous)::value;
+        constexpr bool kUniform = decltype(uniform)::value;
         using Shape = decltype(shape);
         if (density_terms == 2) return force_impl<Shape, kViscous, true, true, kUniform>(in);
         if (density_terms == 1) return force_impl<Shape, kViscous, true, false, kUniform>(in);

@@ -266,7 +266,12 @@ struct Simulation::Impl {
 
   double courant_dt() const {
     // (S-25) Courant: dt = C h / c.
-    const double dt = params.time.cfl * params.smoothing_length / params.fluid.sound_speed;
+    double dt = params.time.cfl * params.smoothing_length / params.fluid.sound_speed;
+    if (params.fluid.viscosity.laminar()) {
+      // Morris, Fox & Zhu (1997): the explicit viscous term is stable for dt <= 0.125 h^2 / nu.
+      const double h = params.smoothing_length;
+      dt = std::min(dt, 0.125 * h * h / params.fluid.viscosity.kinematic);
+    }
     if (fluid == state.particles.size()) return dt;
     // The wall's own Courant bound: a fluid particle in one wall particle's field
     // oscillates about r0 with omega^2 = phi''(r0) = (p1 - p2) D / r0^2 (WallForceLaw);
@@ -601,7 +606,8 @@ int Simulation::threads() const {
 
 ActiveTerms Simulation::active_terms() const {
   ActiveTerms terms;
-  terms.artificial_viscosity = impl_->params.fluid.viscosity.active();
+  terms.artificial_viscosity = impl_->params.fluid.viscosity.artificial();
+  terms.laminar_viscosity = impl_->params.fluid.viscosity.laminar();
   terms.continuity_density = impl_->continuity();
   terms.adaptive_time_step = impl_->params.time.adaptive;
   terms.walls = impl_->fluid < impl_->state.particles.size();

@@ -18,6 +18,7 @@ enum class StepStatus { ok, diverged };
 /// Which optional physics terms a run uses (for run.json); the pressure term is always on.
 struct ActiveTerms {
   bool artificial_viscosity = false;
+  bool laminar_viscosity = false;
   bool continuity_density = false;
   bool adaptive_time_step = false;
   bool walls = false;
