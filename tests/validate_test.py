@@ -18,7 +18,8 @@ class Runner:
 
 class MustComplete(unittest.TestCase):
     def test_a_diverged_run_of_an_accurate_experiment_is_a_failure(self):
-        for experiment in ("taylor_green", "tg_variants", "tg_shifting", "standing_wave", "probe"):
+        for experiment in ("taylor_green", "tg_variants", "tg_shifting", "tg_viscous",
+                           "standing_wave", "probe"):
             runner = Runner([(experiment, "n25", "completed", "a"),
                              (experiment, "n50", "diverged", "b")])
             self.assertEqual(validate.unexpected_failures(runner),

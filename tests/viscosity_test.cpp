@@ -6,6 +6,7 @@
 // pair_sweeps_test.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -80,6 +81,21 @@ TEST(LaminarViscosity, TaylorGreenKineticEnergyDecaysAtSixteenPiSquaredNu) {
   }
   const Decay inviscid = decay_of(viscous_taylor_green(40, 0.0, 0.5), 0.0);
   EXPECT_LT(std::abs(inviscid.rate), 0.01 * 16.0 * kPi * kPi * 0.01);
+}
+
+// The explicit viscous step is stable for dt <= 0.125 h^2 / nu (Morris et al. 1997): where
+// that is below the Courant step cfl h / c (nu = 1, h = 0.05: 3.1e-4 against 1.25e-3), the
+// fixed step is the viscous bound (to rounding); at nu = 0.01 it is the Courant step.
+TEST(LaminarViscosity, TimeStepKeepsTheViscousBound) {
+  for (const double nu : {1.0, 0.01}) {
+    testing::State s = viscous_taylor_green(20, nu, 1.0);
+    s.params.shifting.coefficient = 0.0;
+    Simulation sim(s.params, s.particles);
+    ASSERT_EQ(sim.step(), StepStatus::ok);
+    const double h = s.params.smoothing_length;
+    const double expected = std::min(0.25 * h / 10.0, 0.125 * h * h / nu);
+    EXPECT_NEAR(sim.time(), expected, 1e-12 * expected) << "nu " << nu;
+  }
 }
 
 }  // namespace

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from common import (INTEGRATORS, SCENES, VISCOSITY, match_states, nearest_neighbour, num,
-                    tg_l1, write_csv)
+                    tg_exact_speed, tg_l1, write_csv)
 
 # The studies below vary the assignment's plain method; the default scene (taylor_green.toml:
 # shifting and the Wendland C2 kernel) is measured in docs/validation/kernels_and_diffusion.md.
@@ -16,6 +16,7 @@ TG = SCENES / "taylor_green_plain.toml"
 TG_SHIFTED = SCENES / "taylor_green_shifted.toml"
 WAVE = SCENES / "standing_wave.toml"
 RANDOM = SCENES / "random_flow.toml"
+TGV = SCENES / "taylor_green_viscous.toml"
 
 
 def spacing(n):
@@ -213,6 +214,51 @@ def tg_methods(runner, cfg, outdir):
               ["variant", "label", "n", "kernel", "h_over_dx", "density", "diffusion", "shifting",
                "t_first", "ke_ratio_first", "l1_first", "t", "ke_ratio", "l1", "energy_drift", "status",
                "wall_s"])
+
+
+# ---------------------------------------------------------------- 1b. viscous Taylor-Green
+def tg_viscous(runner, cfg, outdir):
+    """taylor_green_viscous.toml (Re = 100, the laminar viscosity of Morris et al. 1997) at each
+    resolution to tgv_t_end: the KE decay rate (least-squares slope of -ln KE over every step)
+    against 16 pi^2 nu, KE(t_end)/KE(0) against e^(-16 pi^2 nu t), and the L1 speed error at
+    t_end (mean | |v_i| - |v_e(x_i, t)| | / mean |v_e|, v_e the steady field times
+    e^(-8 pi^2 nu t)); then the observed order of L1 as the resolution doubles."""
+    t_end = cfg["tgv_t_end"]
+    specs = [(f"n{n}", TGV, dict(sets=[spacing(n), "output.csv_every=1"], t_end=t_end))
+             for n in cfg["tgv_resolutions"]]
+    runs = runner.run_many("tg_viscous", specs)
+    rows, curves = [], []
+    for n in cfg["tgv_resolutions"]:
+        r = runs[f"n{n}"]
+        nu = r.scene["fluid"]["viscosity"]["nu"]
+        d = r.diag
+        stride = max(1, len(d["time"]) // 200)
+        curves += [dict(n=n, time=float(d["time"][k]), ke_ratio=float(d["kinetic_energy"][k] / d["kinetic_energy"][0]))
+                   for k in range(0, len(d["time"]), stride)]
+        rate_exact = 16 * math.pi ** 2 * nu
+        row = dict(n=n, particles=r.summary["particles"], nu=nu, t=t_end, rate_exact=rate_exact,
+                   status=r.status, wall_s=r.wall, steps=r.summary["steps"])
+        if r.status == "completed":
+            t, ke = d["time"], d["kinetic_energy"]
+            rate = -float(np.polyfit(t, np.log(ke), 1)[0])
+            td, dump = r.dump_at(t_end)
+            fade = math.exp(-8 * math.pi ** 2 * nu * td)
+            exact = tg_exact_speed(dump[:, 0], dump[:, 1]) * fade
+            speed = np.hypot(dump[:, 2], dump[:, 3])
+            e0 = d["total_energy"][0]
+            row.update(rate=rate, rate_error=rate / rate_exact - 1, ke_ratio=float(ke[-1] / ke[0]),
+                       ke_exact=math.exp(-rate_exact * float(t[-1])), dump_time=td,
+                       l1=float(np.mean(np.abs(speed - exact)) / np.mean(exact)),
+                       dissipated=float(d["dissipated_energy"][-1] / ke[0]),
+                       energy_drift=float((d["total_energy"][-1] - e0) / ke[0]))
+        rows.append(row)
+    for a, b in zip(rows, rows[1:]):
+        ea, eb = num(a.get("l1", "nan")), num(b.get("l1", "nan"))
+        b["order_l1"] = (math.log(ea / eb) / math.log(b["n"] / a["n"])) if ea > 0 and eb > 0 else float("nan")
+    write_csv(outdir / "tg_viscous.csv", rows,
+              ["n", "particles", "nu", "t", "dump_time", "rate_exact", "rate", "rate_error", "ke_ratio",
+               "ke_exact", "l1", "order_l1", "dissipated", "energy_drift", "status", "wall_s", "steps"])
+    write_csv(outdir / "tg_viscous_curves.csv", curves, ["n", "time", "ke_ratio"])
 
 
 # ---------------------------------------------------------------- 2. standing wave

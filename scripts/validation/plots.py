@@ -47,6 +47,32 @@ def tg():
     save(fig, "taylor_green.png")
 
 
+def tg_viscous():
+    r = rows("tg_viscous_curves.csv")
+    res = rows("tg_viscous.csv")
+    if not r or not res:
+        return
+    nu = num(res[0]["nu"])
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for n in sorted({int(x["n"]) for x in r}):
+        xs = [x for x in r if int(x["n"]) == n]
+        ax[0].semilogy([num(x["time"]) for x in xs], [num(x["ke_ratio"]) for x in xs], label=f"{n}^2")
+    t = np.linspace(0, max(num(x["time"]) for x in r), 100)
+    ax[0].semilogy(t, np.exp(-16 * np.pi ** 2 * nu * t), "k--", lw=1, label="exact e^(-16 pi^2 nu t)")
+    ax[0].set_xlabel("t"); ax[0].set_ylabel("KE(t)/KE(0)")
+    ax[0].set_title(f"Viscous Taylor-Green, Re = {1 / nu:g}: kinetic energy"); ax[0].legend()
+    ok = sorted([x for x in res if x["status"] == "completed"], key=lambda x: int(x["n"]))
+    ns = np.array([int(x["n"]) for x in ok], dtype=float)
+    l1 = np.array([num(x["l1"]) for x in ok])
+    ax[1].loglog(ns, l1, "o-", label=f"sph2d, t = {num(ok[0]['t']):g}" if ok else "sph2d")
+    if len(ns):
+        ax[1].loglog(ns, l1[0] * ns[0] / ns, "k:", lw=0.8, label="order 1")
+        ax[1].loglog(ns, l1[0] * (ns[0] / ns) ** 2, "k--", lw=0.8, label="order 2")
+    ax[1].set_xlabel("particles per side"); ax[1].set_ylabel("L1 speed error / mean exact speed")
+    ax[1].set_title("Viscous Taylor-Green: error as resolution doubles"); ax[1].legend()
+    save(fig, "tg_viscous.png")
+
+
 def wave():
     r = rows("wave_period.csv")
     if not r:
@@ -223,7 +249,7 @@ def work_precision():
         save(fig, fname)
 
 
-for f in (tg, wave, convergence, conservation, stability, failures, work_precision):
+for f in (tg, tg_viscous, wave, convergence, conservation, stability, failures, work_precision):
     try:
         f()
     except Exception as e:  # a chart that cannot be drawn must not hide the others

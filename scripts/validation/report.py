@@ -157,6 +157,28 @@ def main():
                   pct(r["energy_drift"]), r["status"], f(r["wall_s"])] for r in shf]))
         commands("tg_shifting")
 
+    # ------------------------------------------------------------------ 1b. viscous TG
+    tgv = rows("tg_viscous.csv")
+    if tgv:
+        nu = num(tgv[0]["nu"])
+        w("## 1b. Viscous Taylor-Green vortex (Re = 100)\n")
+        w(f"`taylor_green_viscous.toml`: the field of section 1 with the laminar viscosity of Morris, Fox & Zhu (1997), "
+          f"nu = {f(nu)} (Re = U L / nu = {f(1 / nu)}), an exact Navier-Stokes solution u(t) = u(0) e^(-8 pi^2 nu t): KE "
+          f"decays at the rate 16 pi^2 nu = {f(16 * math.pi ** 2 * nu, 4)}. Method as `taylor_green.toml` (Wendland C2 "
+          "h/dx 2, hex, particle shifting A = 3), no artificial viscosity. Rate = least-squares slope of -ln KE over every "
+          "step; L1 as in section 1 against the decayed exact field; energy drift = (E(t) - E(0)) / KE(0) of the total "
+          "energy (dissipation counted; shifting is not conservative). Goals (issue 12): rate within 1 % at 50^2 and "
+          "100^2; L1 falling at order >= 1.\n")
+        w(table(["particles", "t", "decay rate", "rate error", "KE(t)/KE(0)", "exact", "L1", "order of L1",
+                 "dissipated / KE0", "energy drift / KE0", "status", "wall s"],
+                [[f"{r['n']}^2", f(r["t"]), f(r["rate"], 4), pct(r["rate_error"]), f(r["ke_ratio"], 4), f(r["ke_exact"], 4),
+                  f(r["l1"]), f(r["order_l1"], 2), f(r["dissipated"]), pct(r["energy_drift"]), r["status"], f(r["wall_s"])]
+                 for r in tgv]))
+        met = [r for r in tgv if r["status"] == "completed" and abs(num(r["rate_error"])) <= 0.01]
+        w("Decay rate within 1 %: " + (", ".join(f"{r['n']}^2" for r in met) if met else "none") + ".\n")
+        w(f"![Viscous Taylor-Green]({rel}/tg_viscous.png)\n")
+        commands("tg_viscous")
+
     # ------------------------------------------------------------------ 2. wave
     wv = rows("wave_period.csv")
     w("## 2. Standing sound wave\n")

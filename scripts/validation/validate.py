@@ -17,6 +17,7 @@ from common import ROOT, Runner, write_csv  # noqa: E402
 
 FULL = dict(
     tg_resolutions=[50, 100, 200], tg_times=[0.5, 1.0, 2.0], tg_hdx=[1.2, 1.3, 1.5, 2.0],
+    tgv_resolutions=[50, 100, 200], tgv_t_end=2.0,
     shift_n=[50, 100],
     wave_ppw=[100, 200], wave_hdx=[round(1.0 + 0.1 * k, 1) for k in range(15)],
     conv_n=50, conv_t_end=0.1, conv_cfls=[0.4, 0.2, 0.1, 0.05], conv_ref_factor=16,
@@ -28,6 +29,7 @@ FULL = dict(
 )
 QUICK = dict(
     tg_resolutions=[25, 50], tg_times=[0.5, 1.0], tg_hdx=[1.2, 1.3],
+    tgv_resolutions=[25, 50], tgv_t_end=0.5,
     shift_n=[25, 50],
     wave_ppw=[100], wave_hdx=[1.2, 1.6, 2.0],
     conv_n=25, conv_t_end=0.05, conv_cfls=[0.2, 0.1, 0.05], conv_ref_factor=8,
@@ -41,7 +43,7 @@ QUICK = dict(
 # (the stability map and the failure modes diverge by design, and so do explicit-Euler runs
 # of the conservation, time-step convergence and work-precision charts). A run here that did
 # not complete makes the whole validation fail (exit 1) after the report is written.
-MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "standing_wave", "probe"}
+MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "tg_viscous", "standing_wave", "probe"}
 
 
 def unexpected_failures(runner):
@@ -69,6 +71,7 @@ def main():
         ("taylor_green", lambda: (ex.taylor_green(runner, cfg, data), ex.convergence_resolution(data))),
         ("tg_variants", lambda: ex.tg_variants(runner, cfg, data)),
         ("tg_shifting", lambda: ex.tg_shifting(runner, cfg, data)),
+        ("tg_viscous", lambda: ex.tg_viscous(runner, cfg, data)),
         ("standing_wave", lambda: ex.standing_wave(runner, cfg, data)),
         ("convergence_dt", lambda: ex.convergence_dt(runner, cfg, data)),
         ("conservation", lambda: ex.conservation(runner, cfg, data)),
