@@ -637,3 +637,56 @@ def pysph(runner, cfg, outdir, python):
         rows = list(pool.map(one, PYSPH_CASES))
     runner.log(f"  pysph: {len(rows)} runs")
     write_csv(outdir / "pysph.csv", rows, fields)
+
+
+PYSPH_VISCOUS_SCHEMES = ["wcsph", "tvf", "edac"]
+
+
+def pysph_viscous(runner, cfg, outdir, python):
+    """PySPH's own pysph.examples.taylor_green at Re = 100 (its default), the case of
+    tg_viscous, with its wcsph, tvf (Adami et al. 2013) and edac schemes at tg_viscous's first
+    resolution, to tgv_t_end: the decay rate (least-squares slope of -ln KE over its outputs),
+    KE(t)/KE(0) and its L1 (the same definition as tg_viscous) at t_end, and the info file's
+    cpu_time."""
+    import json
+    import subprocess
+    from concurrent.futures import ThreadPoolExecutor
+    fields = ["scheme", "n", "particles", "t", "rate_exact", "rate", "rate_error", "ke_ratio", "l1",
+              "status", "cpu_s", "note"]
+    reason = pysph_status(python)
+    if reason is not None:
+        write_csv(outdir / "pysph_viscous.csv", [dict(scheme="-", status="unavailable", note=reason)], fields)
+        return
+    n, t_end = cfg["tgv_resolutions"][0], cfg["tgv_t_end"]
+    rate_exact = 16 * math.pi ** 2 / 100.0
+
+    def cmd(scheme, out, tf):
+        return [python, "-m", "pysph.examples.taylor_green", "--re", "100", "--scheme", scheme,
+                "--nx", str(n), "--tf", repr(tf), "--pfreq", "100", "-d", str(out), "-q"]
+    for scheme in PYSPH_VISCOUS_SCHEMES:  # compile each scheme's kernels once, serially
+        subprocess.run(cmd(scheme, runner.workdir / "pysph_viscous" / f"warm_{scheme}", 0.01),
+                       capture_output=True, text=True)
+
+    def one(scheme):
+        out = runner.workdir / "pysph_viscous" / scheme
+        c = cmd(scheme, out, t_end)
+        from common import display_command
+        runner.commands.append(("pysph_viscous", display_command(c)))
+        p = subprocess.run(c, capture_output=True, text=True)
+        row = dict(scheme=scheme, n=n, particles=n * n, t=t_end, rate_exact=rate_exact)
+        if p.returncode != 0:
+            row.update(status="failed", note=(p.stderr.strip().splitlines() or ["?"])[-1])
+            return row
+        res = np.load(out / "results.npz")
+        info = json.loads((out / "taylor_green.info").read_text())
+        t, ke, l1 = res["t"], res["ke"], res["l1"]
+        rate = -float(np.polyfit(t, np.log(ke), 1)[0])
+        row.update(status="completed", rate=rate, rate_error=rate / rate_exact - 1,
+                   ke_ratio=float(ke[-1] / ke[0]), l1=float(l1[-1]), cpu_s=info.get("cpu_time", float("nan")),
+                   note=f"pysph.examples.taylor_green --re 100, t = {float(t[-1]):.4g}")
+        return row
+    with ThreadPoolExecutor(max_workers=runner.jobs) as pool:
+        rows = list(pool.map(one, PYSPH_VISCOUS_SCHEMES))
+    runner.log(f"  pysph_viscous: {len(rows)} runs")
+    write_csv(outdir / "pysph_viscous.csv", rows, fields)
+

@@ -176,6 +176,21 @@ def main():
                  for r in tgv]))
         met = [r for r in tgv if r["status"] == "completed" and abs(num(r["rate_error"])) <= 0.01]
         w("Decay rate within 1 %: " + (", ".join(f"{r['n']}^2" for r in met) if met else "none") + ".\n")
+        pv = rows("pysph_viscous.csv")
+        okp = [r for r in pv if r.get("status") == "completed"]
+        if okp:
+            w("PySPH side by side (Debian's python3-pysph, `pysph.examples.taylor_green --re 100`, its quintic spline "
+              "at h/dx 1 and its own dt and integrator), same resolution and end time, run in the same command:\n")
+            w(table(["code", "particles", "t", "decay rate", "rate error", "KE(t)/KE(0)", "L1", "cpu s"],
+                    [[f"PySPH {r['scheme']}", f"{r['n']}^2", f(r["t"]), f(r["rate"], 4), pct(r["rate_error"]),
+                      f(r["ke_ratio"], 4), f(r["l1"]), f(r["cpu_s"])] for r in okp]))
+            best = min(okp, key=lambda r: num(r["l1"]))
+            ours = next((r for r in tgv if int(r["n"]) == int(best["n"]) and r["status"] == "completed"), None)
+            if ours:
+                w(f"L1 at {best['n']}^2: sph2d {f(ours['l1'])} against the best PySPH scheme ({best['scheme']}) "
+                  f"{f(best['l1'])}: goal (lower) {'**met**' if num(ours['l1']) < num(best['l1']) else '**not met**'}.\n")
+        elif pv:
+            w(f"PySPH not run: {pv[0].get('note') or pv[0].get('status')}\n")
         w(f"![Viscous Taylor-Green]({rel}/tg_viscous.png)\n")
         commands("tg_viscous")
 

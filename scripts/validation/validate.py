@@ -79,6 +79,10 @@ def main():
         ("failures", lambda: ex.failures(runner, cfg, data)),
         ("work_precision", lambda: ex.work_precision(runner, cfg, data)),
         ("tg_methods", lambda: ex.tg_methods(runner, cfg, data)),
+        ("pysph_viscous", lambda: ex.pysph_viscous(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes"
+         else write_csv(data / "pysph_viscous.csv", [dict(scheme="-", status="not run",
+                                                          note="--quick (or --no-pysph): PySPH not run")],
+                        ["scheme", "status", "note"])),
         ("pysph", lambda: ex.pysph(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes" else
          write_csv(data / "pysph.csv", [dict(code="pysph", status="not run",
                                              note="--quick (or --no-pysph): PySPH not run")],
