@@ -644,8 +644,8 @@ PYSPH_VISCOUS_SCHEMES = ["wcsph", "tvf", "edac"]
 
 def pysph_viscous(runner, cfg, outdir, python):
     """PySPH's own pysph.examples.taylor_green at Re = 100 (its default), the case of
-    tg_viscous, with its wcsph, tvf (Adami et al. 2013) and edac schemes at tg_viscous's first
-    resolution, to tgv_t_end: the decay rate (least-squares slope of -ln KE over its outputs),
+    tg_viscous, with its wcsph, tvf (Adami et al. 2013) and edac schemes at tg_viscous's
+    resolutions up to 100^2 (200^2 would take hours), to tgv_t_end: the decay rate (least-squares slope of -ln KE over its outputs),
     KE(t)/KE(0) and its L1 (the same definition as tg_viscous) at t_end, and the info file's
     cpu_time."""
     import json
@@ -657,19 +657,21 @@ def pysph_viscous(runner, cfg, outdir, python):
     if reason is not None:
         write_csv(outdir / "pysph_viscous.csv", [dict(scheme="-", status="unavailable", note=reason)], fields)
         return
-    n, t_end = cfg["tgv_resolutions"][0], cfg["tgv_t_end"]
+    t_end = cfg["tgv_t_end"]
     rate_exact = 16 * math.pi ** 2 / 100.0
+    cases = [(scheme, n) for n in cfg["tgv_resolutions"] if n <= 100 for scheme in PYSPH_VISCOUS_SCHEMES]
 
-    def cmd(scheme, out, tf):
+    def cmd(scheme, n, out, tf):
         return [python, "-m", "pysph.examples.taylor_green", "--re", "100", "--scheme", scheme,
                 "--nx", str(n), "--tf", repr(tf), "--pfreq", "100", "-d", str(out), "-q"]
     for scheme in PYSPH_VISCOUS_SCHEMES:  # compile each scheme's kernels once, serially
-        subprocess.run(cmd(scheme, runner.workdir / "pysph_viscous" / f"warm_{scheme}", 0.01),
+        subprocess.run(cmd(scheme, 20, runner.workdir / "pysph_viscous" / f"warm_{scheme}", 0.01),
                        capture_output=True, text=True)
 
-    def one(scheme):
-        out = runner.workdir / "pysph_viscous" / scheme
-        c = cmd(scheme, out, t_end)
+    def one(case):
+        scheme, n = case
+        out = runner.workdir / "pysph_viscous" / f"{scheme}_n{n}"
+        c = cmd(scheme, n, out, t_end)
         from common import display_command
         runner.commands.append(("pysph_viscous", display_command(c)))
         p = subprocess.run(c, capture_output=True, text=True)
@@ -686,7 +688,7 @@ def pysph_viscous(runner, cfg, outdir, python):
                    note=f"pysph.examples.taylor_green --re 100, t = {float(t[-1]):.4g}")
         return row
     with ThreadPoolExecutor(max_workers=runner.jobs) as pool:
-        rows = list(pool.map(one, PYSPH_VISCOUS_SCHEMES))
+        rows = list(pool.map(one, cases))
     runner.log(f"  pysph_viscous: {len(rows)} runs")
     write_csv(outdir / "pysph_viscous.csv", rows, fields)
 

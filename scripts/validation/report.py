@@ -184,11 +184,12 @@ def main():
             w(table(["code", "particles", "t", "decay rate", "rate error", "KE(t)/KE(0)", "L1", "cpu s"],
                     [[f"PySPH {r['scheme']}", f"{r['n']}^2", f(r["t"]), f(r["rate"], 4), pct(r["rate_error"]),
                       f(r["ke_ratio"], 4), f(r["l1"]), f(r["cpu_s"])] for r in okp]))
-            best = min(okp, key=lambda r: num(r["l1"]))
-            ours = next((r for r in tgv if int(r["n"]) == int(best["n"]) and r["status"] == "completed"), None)
-            if ours:
-                w(f"L1 at {best['n']}^2: sph2d {f(ours['l1'])} against the best PySPH scheme ({best['scheme']}) "
-                  f"{f(best['l1'])}: goal (lower) {'**met**' if num(ours['l1']) < num(best['l1']) else '**not met**'}.\n")
+            for n in sorted({int(r["n"]) for r in okp}):
+                best = min((r for r in okp if int(r["n"]) == n), key=lambda r: num(r["l1"]))
+                ours = next((r for r in tgv if int(r["n"]) == n and r["status"] == "completed"), None)
+                if ours:
+                    w(f"L1 at {n}^2: sph2d {f(ours['l1'])} against the best PySPH scheme ({best['scheme']}) "
+                      f"{f(best['l1'])}: goal (lower) {'**met**' if num(ours['l1']) < num(best['l1']) else '**not met**'}.\n")
         elif pv:
             w(f"PySPH not run: {pv[0].get('note') or pv[0].get('status')}\n")
         w(f"![Viscous Taylor-Green]({rel}/tg_viscous.png)\n")
