@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from common import (INTEGRATORS, SCENES, VISCOSITY, match_states, nearest_neighbour, num,
-                    tg_l1, write_csv)
+                    tg_exact_speed, tg_l1, write_csv)
 
 # The studies below vary the assignment's plain method; the default scene (taylor_green.toml:
 # shifting and the Wendland C2 kernel) is measured in docs/validation/kernels_and_diffusion.md.
@@ -16,6 +16,7 @@ TG = SCENES / "taylor_green_plain.toml"
 TG_SHIFTED = SCENES / "taylor_green_shifted.toml"
 WAVE = SCENES / "standing_wave.toml"
 RANDOM = SCENES / "random_flow.toml"
+TGV = SCENES / "taylor_green_viscous.toml"
 
 
 def spacing(n):
@@ -213,6 +214,51 @@ def tg_methods(runner, cfg, outdir):
               ["variant", "label", "n", "kernel", "h_over_dx", "density", "diffusion", "shifting",
                "t_first", "ke_ratio_first", "l1_first", "t", "ke_ratio", "l1", "energy_drift", "status",
                "wall_s"])
+
+
+# ---------------------------------------------------------------- 1b. viscous Taylor-Green
+def tg_viscous(runner, cfg, outdir):
+    """taylor_green_viscous.toml (Re = 100, the laminar viscosity of Morris et al. 1997) at each
+    resolution to tgv_t_end: the KE decay rate (least-squares slope of -ln KE over every step)
+    against 16 pi^2 nu, KE(t_end)/KE(0) against e^(-16 pi^2 nu t), and the L1 speed error at
+    t_end (mean | |v_i| - |v_e(x_i, t)| | / mean |v_e|, v_e the steady field times
+    e^(-8 pi^2 nu t)); then the observed order of L1 as the resolution doubles."""
+    t_end = cfg["tgv_t_end"]
+    specs = [(f"n{n}", TGV, dict(sets=[spacing(n), "output.csv_every=1"], t_end=t_end))
+             for n in cfg["tgv_resolutions"]]
+    runs = runner.run_many("tg_viscous", specs)
+    rows, curves = [], []
+    for n in cfg["tgv_resolutions"]:
+        r = runs[f"n{n}"]
+        nu = r.scene["fluid"]["viscosity"]["nu"]
+        d = r.diag
+        stride = max(1, len(d["time"]) // 200)
+        curves += [dict(n=n, time=float(d["time"][k]), ke_ratio=float(d["kinetic_energy"][k] / d["kinetic_energy"][0]))
+                   for k in range(0, len(d["time"]), stride)]
+        rate_exact = 16 * math.pi ** 2 * nu
+        row = dict(n=n, particles=r.summary["particles"], nu=nu, t=t_end, rate_exact=rate_exact,
+                   status=r.status, wall_s=r.wall, steps=r.summary["steps"])
+        if r.status == "completed":
+            t, ke = d["time"], d["kinetic_energy"]
+            rate = -float(np.polyfit(t, np.log(ke), 1)[0])
+            td, dump = r.dump_at(t_end)
+            fade = math.exp(-8 * math.pi ** 2 * nu * td)
+            exact = tg_exact_speed(dump[:, 0], dump[:, 1]) * fade
+            speed = np.hypot(dump[:, 2], dump[:, 3])
+            e0 = d["total_energy"][0]
+            row.update(rate=rate, rate_error=rate / rate_exact - 1, ke_ratio=float(ke[-1] / ke[0]),
+                       ke_exact=math.exp(-rate_exact * float(t[-1])), dump_time=td,
+                       l1=float(np.mean(np.abs(speed - exact)) / np.mean(exact)),
+                       dissipated=float(d["dissipated_energy"][-1] / ke[0]),
+                       energy_drift=float((d["total_energy"][-1] - e0) / ke[0]))
+        rows.append(row)
+    for a, b in zip(rows, rows[1:]):
+        ea, eb = num(a.get("l1", "nan")), num(b.get("l1", "nan"))
+        b["order_l1"] = (math.log(ea / eb) / math.log(b["n"] / a["n"])) if ea > 0 and eb > 0 else float("nan")
+    write_csv(outdir / "tg_viscous.csv", rows,
+              ["n", "particles", "nu", "t", "dump_time", "rate_exact", "rate", "rate_error", "ke_ratio",
+               "ke_exact", "l1", "order_l1", "dissipated", "energy_drift", "status", "wall_s", "steps"])
+    write_csv(outdir / "tg_viscous_curves.csv", curves, ["n", "time", "ke_ratio"])
 
 
 # ---------------------------------------------------------------- 2. standing wave
@@ -591,3 +637,58 @@ def pysph(runner, cfg, outdir, python):
         rows = list(pool.map(one, PYSPH_CASES))
     runner.log(f"  pysph: {len(rows)} runs")
     write_csv(outdir / "pysph.csv", rows, fields)
+
+
+PYSPH_VISCOUS_SCHEMES = ["wcsph", "tvf", "edac"]
+
+
+def pysph_viscous(runner, cfg, outdir, python):
+    """PySPH's own pysph.examples.taylor_green at Re = 100 (its default), the case of
+    tg_viscous, with its wcsph, tvf (Adami et al. 2013) and edac schemes at tg_viscous's
+    resolutions up to 100^2 (200^2 would take hours), to tgv_t_end: the decay rate (least-squares slope of -ln KE over its outputs),
+    KE(t)/KE(0) and its L1 (the same definition as tg_viscous) at t_end, and the info file's
+    cpu_time."""
+    import json
+    import subprocess
+    from concurrent.futures import ThreadPoolExecutor
+    fields = ["scheme", "n", "particles", "t", "rate_exact", "rate", "rate_error", "ke_ratio", "l1",
+              "status", "cpu_s", "note"]
+    reason = pysph_status(python)
+    if reason is not None:
+        write_csv(outdir / "pysph_viscous.csv", [dict(scheme="-", status="unavailable", note=reason)], fields)
+        return
+    t_end = cfg["tgv_t_end"]
+    rate_exact = 16 * math.pi ** 2 / 100.0
+    cases = [(scheme, n) for n in cfg["tgv_resolutions"] if n <= 100 for scheme in PYSPH_VISCOUS_SCHEMES]
+
+    def cmd(scheme, n, out, tf):
+        return [python, "-m", "pysph.examples.taylor_green", "--re", "100", "--scheme", scheme,
+                "--nx", str(n), "--tf", repr(tf), "--pfreq", "100", "-d", str(out), "-q"]
+    for scheme in PYSPH_VISCOUS_SCHEMES:  # compile each scheme's kernels once, serially
+        subprocess.run(cmd(scheme, 20, runner.workdir / "pysph_viscous" / f"warm_{scheme}", 0.01),
+                       capture_output=True, text=True)
+
+    def one(case):
+        scheme, n = case
+        out = runner.workdir / "pysph_viscous" / f"{scheme}_n{n}"
+        c = cmd(scheme, n, out, t_end)
+        from common import display_command
+        runner.commands.append(("pysph_viscous", display_command(c)))
+        p = subprocess.run(c, capture_output=True, text=True)
+        row = dict(scheme=scheme, n=n, particles=n * n, t=t_end, rate_exact=rate_exact)
+        if p.returncode != 0:
+            row.update(status="failed", note=(p.stderr.strip().splitlines() or ["?"])[-1])
+            return row
+        res = np.load(out / "results.npz")
+        info = json.loads((out / "taylor_green.info").read_text())
+        t, ke, l1 = res["t"], res["ke"], res["l1"]
+        rate = -float(np.polyfit(t, np.log(ke), 1)[0])
+        row.update(status="completed", rate=rate, rate_error=rate / rate_exact - 1,
+                   ke_ratio=float(ke[-1] / ke[0]), l1=float(l1[-1]), cpu_s=info.get("cpu_time", float("nan")),
+                   note=f"pysph.examples.taylor_green --re 100, t = {float(t[-1]):.4g}")
+        return row
+    with ThreadPoolExecutor(max_workers=runner.jobs) as pool:
+        rows = list(pool.map(one, cases))
+    runner.log(f"  pysph_viscous: {len(rows)} runs")
+    write_csv(outdir / "pysph_viscous.csv", rows, fields)
+
