@@ -122,37 +122,51 @@ void BM_DensityPairs(benchmark::State& state, sph::sweeps::Isa isa) {
   report(state, f.particles.size());
 }
 
+/// (p - pb) / rho^2 of the fixture's particles, as the density sweep leaves it.
+std::vector<double> pressure_over_rho2(const Fixture& f) {
+  const sph::Particles& p = f.particles;
+  std::vector<double> out(p.size());
+  const double pb = f.model.eos.background_pressure();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    out[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  return out;
+}
+
+/// The force sweep's input for the fixture: the pressure term alone (no viscosity, summation
+/// density, uniform mass, the fixture's kernel length); each benchmark turns on its terms.
+sph::sweeps::ForcePairs force_input(Fixture& f, int threads,
+                                    const std::vector<double>& p_over_rho2) {
+  sph::Particles& p = f.particles;
+  return {.grid = &f.grid,
+          .threads = threads,
+          .smoothing_length = f.model.kernel.smoothing_length(),
+          .eta2 = 0.0,
+          .alpha_c = 0.0,
+          .beta = 0.0,
+          .x = p.x.data(),
+          .y = p.y.data(),
+          .vx = p.vx.data(),
+          .vy = p.vy.data(),
+          .mass = p.mass.data(),
+          .density = p.density.data(),
+          .p_over_rho2 = p_over_rho2.data(),
+          .ax = p.ax.data(),
+          .ay = p.ay.data(),
+          .density_rate = nullptr,
+          .heating = nullptr,
+          .viscosity = sph::sweeps::Viscosity::none,
+          .continuity = false,
+          .uniform = true};
+}
+
 void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
   if (!runs_here(state, isa)) return;
   const int threads = static_cast<int>(state.range(1));
   Fixture f(state.range(0), threads);
-  sph::Particles& p = f.particles;
-  std::vector<double> p_over_rho2(p.size());
-  const double pb = f.model.eos.background_pressure();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  const std::vector<double> p_over_rho2 = pressure_over_rho2(f);
+  const sph::sweeps::ForcePairs in = force_input(f, threads, p_over_rho2);
   for (auto _ : state) {
-    sph::sweeps::force_pairs({.grid = &f.grid,
-                              .threads = threads,
-                              .smoothing_length = f.model.kernel.smoothing_length(),
-                              .eta2 = 0.0,
-                              .alpha_c = 0.0,
-                              .beta = 0.0,
-                              .x = p.x.data(),
-                              .y = p.y.data(),
-                              .vx = p.vx.data(),
-                              .vy = p.vy.data(),
-                              .mass = p.mass.data(),
-                              .density = p.density.data(),
-                              .p_over_rho2 = p_over_rho2.data(),
-                              .ax = p.ax.data(),
-                              .ay = p.ay.data(),
-                              .density_rate = nullptr,
-                              .heating = nullptr,
-                              .viscosity = sph::sweeps::Viscosity::none,
-                              .continuity = false,
-                              .uniform = true},
-                             isa);
+    sph::sweeps::force_pairs(in, isa);
     benchmark::ClobberMemory();
   }
   report(state, f.particles.size());
@@ -164,41 +178,24 @@ void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
 void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool diffusion) {
   const int threads = static_cast<int>(state.range(1));
   Fixture f(state.range(0), threads);
-  sph::Particles& p = f.particles;
+  const sph::Particles& p = f.particles;
   const std::size_t n = p.size();
-  std::vector<double> p_over_rho2(n), rate(n), heating(n), gradient(n, 0.01), inverse(n);
-  const double pb = f.model.eos.background_pressure();
-  for (std::size_t i = 0; i < n; ++i)
-    p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  const std::vector<double> p_over_rho2 = pressure_over_rho2(f);
+  std::vector<double> rate(n), heating(n), gradient(n, 0.01), inverse(n);
   for (std::size_t i = 0; i < n; ++i)
     inverse[i] = 1.0 / p.density[i];
-  const double h = f.model.kernel.smoothing_length();
+  sph::sweeps::ForcePairs in = force_input(f, threads, p_over_rho2);
+  in.density_rate = rate.data();
+  in.heating = heating.data();
+  in.continuity = true;
+  in.kernel = kernel;
+  if (diffusion) {
+    in.diffusion = 0.1 * in.smoothing_length * f.model.sound_speed;
+    in.density_gradient_x = in.density_gradient_y = gradient.data();
+    in.inverse_density = inverse.data();
+  }
   for (auto _ : state) {
-    sph::sweeps::force_pairs({.grid = &f.grid,
-                              .threads = threads,
-                              .smoothing_length = h,
-                              .eta2 = 0.0,
-                              .alpha_c = 0.0,
-                              .beta = 0.0,
-                              .x = p.x.data(),
-                              .y = p.y.data(),
-                              .vx = p.vx.data(),
-                              .vy = p.vy.data(),
-                              .mass = p.mass.data(),
-                              .density = p.density.data(),
-                              .p_over_rho2 = p_over_rho2.data(),
-                              .ax = p.ax.data(),
-                              .ay = p.ay.data(),
-                              .density_rate = rate.data(),
-                              .heating = heating.data(),
-                              .viscosity = sph::sweeps::Viscosity::none,
-                              .continuity = true,
-                              .uniform = true,
-                              .kernel = kernel,
-                              .diffusion = diffusion ? 0.1 * h * f.model.sound_speed : 0.0,
-                              .density_gradient_x = diffusion ? gradient.data() : nullptr,
-                              .density_gradient_y = diffusion ? gradient.data() : nullptr,
-                              .inverse_density = diffusion ? inverse.data() : nullptr});
+    sph::sweeps::force_pairs(in);
     benchmark::ClobberMemory();
   }
   report(state, n);
@@ -210,36 +207,19 @@ void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool di
 void BM_ViscousPairs(benchmark::State& state, sph::sweeps::Viscosity viscosity) {
   const int threads = static_cast<int>(state.range(1));
   Fixture f(state.range(0), threads);
-  sph::Particles& p = f.particles;
-  const std::size_t n = p.size();
-  std::vector<double> p_over_rho2(n), heating(n);
-  const double pb = f.model.eos.background_pressure();
-  for (std::size_t i = 0; i < n; ++i)
-    p_over_rho2[i] = (p.pressure[i] - pb) / (p.density[i] * p.density[i]);
+  const std::size_t n = f.particles.size();
+  const std::vector<double> p_over_rho2 = pressure_over_rho2(f);
+  std::vector<double> heating(n);
+  sph::sweeps::ForcePairs in = force_input(f, threads, p_over_rho2);
+  in.eta2 = 0.01;
+  in.alpha_c = 0.5 * f.model.sound_speed;
+  in.beta = 1.0;
+  in.kinematic_viscosity = 0.01;
+  in.heating = heating.data();
+  in.viscosity = viscosity;
+  in.kernel = sph::KernelKind::wendland_c2;
   for (auto _ : state) {
-    sph::sweeps::force_pairs({.grid = &f.grid,
-                              .threads = threads,
-                              .smoothing_length = f.model.kernel.smoothing_length(),
-                              .eta2 = 0.01,
-                              .alpha_c = 0.5 * f.model.sound_speed,
-                              .beta = 1.0,
-                              .kinematic_viscosity = 0.01,
-                              .x = p.x.data(),
-                              .y = p.y.data(),
-                              .vx = p.vx.data(),
-                              .vy = p.vy.data(),
-                              .mass = p.mass.data(),
-                              .density = p.density.data(),
-                              .p_over_rho2 = p_over_rho2.data(),
-                              .ax = p.ax.data(),
-                              .ay = p.ay.data(),
-                              .density_rate = nullptr,
-                              .heating = heating.data(),
-                              .viscosity = viscosity,
-                              .continuity = false,
-                              .uniform = true,
-                              .kernel = sph::KernelKind::wendland_c2},
-                             sph::sweeps::best_isa());
+    sph::sweeps::force_pairs(in, sph::sweeps::best_isa());
     benchmark::ClobberMemory();
   }
   report(state, n);
