@@ -201,11 +201,11 @@ TEST(WallScene, KeysOverridesAndErrors) {
   EXPECT_EQ(error(periodic_wall), periodic_wall.string() +
                                       ":2:9: key 'walls.sides': 'left' needs a closed axis: set "
                                       "domain.periodic_x = false");
+  // Gravity along a periodic axis is a driving body force (its work is counted in the
+  // dissipated energy: generalised_walls_test), not an error.
   const fs::path periodic_gravity =
       write_scene("periodic_gravity", "[fluid]\ngravity = [1.0, 0.0]\n");
-  EXPECT_NE(error(periodic_gravity).find(":2:11: key 'fluid.gravity': gravity along a periodic"),
-            std::string::npos)
-      << error(periodic_gravity);
+  EXPECT_EQ(error(periodic_gravity), "");
   EXPECT_NE(error(scene_path("dam_break"), {"walls.cutoff=0.01"})
                 .find("--set walls.cutoff=0.01: "
                       "must lie in (0, 2h]"),

@@ -52,6 +52,10 @@ constexpr std::array diffusion_choices{
     Choice<DensityDiffusion>{"antuono", DensityDiffusion::antuono},
     Choice<DensityDiffusion>{"fourtakas", DensityDiffusion::fourtakas},
 };
+constexpr std::array wall_model_choices{
+    Choice<WallModel>{"repulsive", WallModel::repulsive},
+    Choice<WallModel>{"generalised", WallModel::generalised},
+};
 constexpr std::array<std::string_view, 4> side_names{"left", "right", "bottom", "top"};
 constexpr std::array<std::string_view, 6> color_names{"density",   "speed", "pressure",
                                                       "vorticity", "dye",   "id"};
@@ -597,10 +601,87 @@ std::vector<Key> particle_keys() {
   };
 }
 
+/// walls.layers: an integer whose default follows from h/dx, filling walls.thickness.
+Key layers_key() {
+  Key key = base("walls.layers", KeyKind::integer, "-",
+                 "generalised walls: layers of wall particles beyond each walled edge");
+  key.default_text = "ceil(2h / dx), the kernel support";
+  key.default_in_words = true;
+  key.rule = "1 .. 16, layers * dx >= 2h";
+  key.fields = {"walls.thickness"};
+  key.after_layout = true;
+  key.read = [](const SceneReader& reader, Scene& scene, const Layout& layout) {
+    const double needed = std::ceil(2.0 * layout.h / layout.dx * (1.0 - 1e-9));
+    int layers = static_cast<int>(std::clamp(needed, 1.0, 16.0));
+    if (reader.find("walls.layers") != nullptr) {
+      layers = reader.small_integer("walls.layers", layers);
+      if (layers < 1 || layers > 16) {
+        reader.fail("walls.layers", "must lie in 1 .. 16, got " + std::to_string(layers));
+      }
+      if (layers < needed) {
+        reader.fail(
+            "walls.layers",
+            std::to_string(layers) + " layers of dx = " + approx_text(layout.dx) +
+                " are too thin for the kernel: they reach " + approx_text(layers * layout.dx) +
+                " beyond the edge, less than its support 2h = " + approx_text(2.0 * layout.h) +
+                "; at least " + number_text(needed));
+      }
+    }
+    scene.wall_layers = layers;
+    scene.sim.walls.thickness = layers * layout.dx;
+  };
+  key.write = [](const Scene& scene) { return std::to_string(scene.wall_layers); };
+  return key;
+}
+
+Key free_slip_key() {
+  Key key = base("walls.free_slip", KeyKind::words, "-",
+                 "generalised walls: the sides without friction (the others are no-slip)");
+  key.default_text = "[]";
+  key.rule = "each of " + alternatives(side_names) + " once";
+  key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
+    for (const std::string& side : reader.words("walls.free_slip", side_names)) {
+      const auto k = static_cast<std::size_t>(
+          std::find(side_names.begin(), side_names.end(), side) - side_names.begin());
+      scene.sim.walls.no_slip[k] = false;
+    }
+  };
+  key.write = [](const Scene& scene) {
+    std::string sides;
+    for (std::size_t k = 0; k < side_names.size(); ++k) {
+      if (scene.sim.walls.no_slip[k]) continue;
+      sides += std::string(sides.empty() ? "" : ", ") + toml_string(side_names[k]);
+    }
+    return "[" + sides + "]";
+  };
+  return key;
+}
+
 std::vector<Key> wall_and_shifting_keys() {
   std::vector<Key> keys{
+      choice(
+          "walls.model", [](auto& s) -> auto& { return s.sim.walls.model; }, wall_model_choices, "",
+          "(S-22) repulsive walls, or generalised ones (Adami, Hu & Adams 2012)"),
       sides_key(),
       segments_key(),
+      layers_key(),
+      free_slip_key(),
+      number(
+          "walls.left_speed", [](auto& s) -> auto& { return s.sim.walls.side_speed[0]; },
+          Bound{-inf, inf, false, false}, "length/time",
+          "generalised walls: the left wall's velocity along +y (it slides; its particles stay)"),
+      number(
+          "walls.right_speed", [](auto& s) -> auto& { return s.sim.walls.side_speed[1]; },
+          Bound{-inf, inf, false, false}, "length/time",
+          "generalised walls: the right wall's velocity along +y"),
+      number(
+          "walls.bottom_speed", [](auto& s) -> auto& { return s.sim.walls.side_speed[2]; },
+          Bound{-inf, inf, false, false}, "length/time",
+          "generalised walls: the bottom wall's velocity along +x"),
+      number(
+          "walls.top_speed", [](auto& s) -> auto& { return s.sim.walls.side_speed[3]; },
+          Bound{-inf, inf, false, false}, "length/time",
+          "generalised walls: the top wall's velocity along +x (a cavity's lid)"),
       expression(
           "walls.region", [](auto& s) -> auto& { return s.wall_region; }, "compiles like fill", "-",
           "a solid: wall particles on the outline of where it is != 0, no fluid inside"),
@@ -634,6 +715,25 @@ std::vector<Key> wall_and_shifting_keys() {
   at(keys, "walls.cutoff").rule = "(0, 2h]";
   at(keys, "walls.p1").fields = {"walls.exponent_1"};
   at(keys, "walls.p1").rule = "> p2";
+  // Each model's own keys are written (to_toml) only in a scene of that model: the other's
+  // are refused when set (scene.cpp, check_wall_model).
+  for (const std::string_view path : {"walls.spacing", "walls.strength", "walls.cutoff", "walls.p1",
+                                      "walls.p2", "walls.in_density"}) {
+    Key& key = at(keys, path);
+    key.write = [write = key.write](const Scene& scene) -> std::optional<std::string> {
+      if (scene.sim.walls.generalised()) return std::nullopt;
+      return write(scene);
+    };
+  }
+  for (const std::string_view path :
+       {"walls.layers", "walls.free_slip", "walls.left_speed", "walls.right_speed",
+        "walls.bottom_speed", "walls.top_speed"}) {
+    Key& key = at(keys, path);
+    key.write = [write = key.write](const Scene& scene) -> std::optional<std::string> {
+      if (!scene.sim.walls.generalised()) return std::nullopt;
+      return write(scene);
+    };
+  }
   for (Key& key : keys)
     key.after_layout = true;
   return keys;

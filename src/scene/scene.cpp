@@ -266,6 +266,21 @@ FillFunction region_function(const std::shared_ptr<Expression>& region) {
   };
 }
 
+bool has_any_side(const WallLayout& walls) {
+  return walls.left || walls.right || walls.bottom || walls.top;
+}
+
+/// The wall particles of the scene's layout, for either model (repulsive: walls.hpp's
+/// wall_points; generalised: the lattice continued beyond the walled edges).
+std::vector<WallPoint> scene_wall_points(const Scene& scene, const FillFunction& in_region) {
+  if (!scene.sim.walls.generalised())
+    return sph::wall_points(scene.sim.domain, scene.walls, in_region);
+  if (!has_any_side(scene.walls)) return {};
+  return sph::generalised_wall_points(scene.sim.domain, scene.walls,
+                                      sph::lattice_layout(scene.sim.domain, scene.lattice),
+                                      scene.sim.walls.thickness);
+}
+
 /// Walks the lattice once: the fill must select a site, and the fill and velocity must be
 /// finite at every filled site. Builds one particle only (the fill says yes once); the
 /// smoothing length comes from the same call, so it is the one make_particles will set.
@@ -282,14 +297,17 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
   const FillFunction in_region = region_function(region);
   std::vector<WallPoint> walls;
   try {
-    walls = sph::wall_points(scene.sim.domain, scene.walls, in_region);
+    walls = scene_wall_points(scene, in_region);
   } catch (const std::invalid_argument& error) {
     reader.fail(scene.walls.segments.empty() ? "walls" : "walls.segments", error.what());
   }
-  // Lattice sites in the wall region or within r0 of a wall particle stay empty.
+  // Lattice sites in the wall region or within r0 of a repulsive wall particle stay empty
+  // (generalised walls lie outside the box).
   const FillFunction clear =
-      sph::clear_of_walls([](double, double) { return true; }, scene.sim.domain, walls,
-                          scene.sim.walls.cutoff, in_region);
+      scene.sim.walls.generalised()
+          ? FillFunction([](double, double) { return true; })
+          : sph::clear_of_walls([](double, double) { return true; }, scene.sim.domain, walls,
+                                scene.sim.walls.cutoff, in_region);
 
   std::size_t selected = 0;
   std::optional<std::pair<std::string, std::string>> problem;  // key, message
@@ -354,6 +372,20 @@ void check_site_count(const SceneReader& reader, const Scene& scene) {
 void check_wall_counts(const SceneReader& reader, const Scene& scene) {
   const Domain& domain = scene.sim.domain;
   const WallLayout& walls = scene.walls;
+  if (scene.sim.walls.generalised()) {
+    // Layers of the lattice's columns (with the corners) and rows.
+    const double dx = scene.lattice.spacing, layers = scene.wall_layers;
+    const double along_x = std::round(domain.width / dx) + 2.0 * layers;
+    const double along_y = std::round(domain.height / dx);
+    const double count =
+        layers * ((walls.bottom + walls.top) * along_x + (walls.left + walls.right) * along_y);
+    if (!(count <= max_wall_particles)) {
+      reader.fail("walls.layers",
+                  "lays about " + approx_text(count) + " wall particles, more than " +
+                      approx_text(max_wall_particles) + "; increase particles.spacing");
+    }
+    return;
+  }
   const double ds = walls.spacing;
   const double along_x = std::round(domain.width / ds), along_y = std::round(domain.height / ds);
   double count = (walls.bottom + walls.top) * along_x + (walls.left + walls.right) * along_y;
@@ -392,8 +424,39 @@ void check_box(const SceneReader& reader, const Scene& scene, const Layout& layo
 
 bool has_walls(const Scene& scene) {
   const WallLayout& walls = scene.walls;
-  return walls.left || walls.right || walls.bottom || walls.top || !walls.segments.empty() ||
-         !scene.wall_region.empty();
+  return has_any_side(walls) || !walls.segments.empty() || !scene.wall_region.empty();
+}
+
+/// The keys of one wall model set in a scene of the other, and what the generalised walls
+/// cannot do (a hexagonal lattice, segments, a region): scene errors at the key.
+void check_wall_model(const SceneReader& reader, const Scene& scene) {
+  const bool generalised = scene.sim.walls.generalised();
+  static constexpr std::array<std::string_view, 6> repulsive_keys{
+      "walls.spacing", "walls.strength", "walls.cutoff",
+      "walls.p1",      "walls.p2",       "walls.in_density"};
+  static constexpr std::array<std::string_view, 6> generalised_keys{
+      "walls.layers",      "walls.free_slip",    "walls.left_speed",
+      "walls.right_speed", "walls.bottom_speed", "walls.top_speed"};
+  for (const std::string_view key : generalised ? repulsive_keys : generalised_keys) {
+    if (reader.find(key) != nullptr) {
+      reader.fail(key, std::string("applies to walls.model = \"") +
+                           (generalised ? "repulsive" : "generalised") +
+                           "\" only; this scene's is \"" +
+                           (generalised ? "generalised" : "repulsive") + "\"");
+    }
+  }
+  if (!generalised) return;
+  if (!scene.walls.segments.empty()) {
+    reader.fail("walls.segments", "generalised walls lie along the box's edges only (walls.sides)");
+  }
+  if (!scene.wall_region.empty()) {
+    reader.fail("walls.region", "generalised walls lie along the box's edges only (walls.sides)");
+  }
+  if (has_walls(scene) && scene.lattice.lattice != Lattice::square) {
+    reader.fail("particles.lattice",
+                "generalised walls continue a square lattice beyond the box's edges; set "
+                "particles.lattice = \"square\"");
+  }
 }
 
 Scene read_scene(const SceneReader& reader, const std::filesystem::path& file,
@@ -417,6 +480,7 @@ Scene read_scene(const SceneReader& reader, const std::filesystem::path& file,
   } catch (const sph::ParamError& error) {
     fail_at_field(reader, error);
   }
+  check_wall_model(reader, scene);
   check_wall_counts(reader, scene);
   check_box(reader, scene, layout);
   if (check_layout) check_layout(scene, lattice_layout);
@@ -495,16 +559,19 @@ sph::Particles make_particles(Scene& scene) {
   sph::Particles particles;
   std::vector<WallPoint> walls;
   try {
-    walls = sph::wall_points(domain, scene.walls, in_region);
+    walls = scene_wall_points(scene, in_region);
   } catch (const std::invalid_argument& error) {
     throw SceneError(file, "walls", error.what());
   }
+  const FillFunction filled = [fill](double x, double y) { return (*fill)(x, y) != 0.0; };
   try {
-    // The fluid leaves the wall region and the sites within r0 of a wall particle empty.
+    // The fluid leaves the wall region and the sites within r0 of a repulsive wall particle
+    // empty (generalised walls lie outside the box).
     particles = sph::build_lattice(
         scene.sim, scene.lattice,
-        sph::clear_of_walls([fill](double x, double y) { return (*fill)(x, y) != 0.0; }, domain,
-                            walls, scene.sim.walls.cutoff, in_region),
+        scene.sim.walls.generalised()
+            ? filled
+            : sph::clear_of_walls(filled, domain, walls, scene.sim.walls.cutoff, in_region),
         [u, v](double x, double y) {
           return std::array<double, 2>{(*u)(x, y), (*v)(x, y)};
         });
@@ -512,11 +579,13 @@ sph::Particles make_particles(Scene& scene) {
     throw SceneError(file, "", error.what());
   }
   if (!walls.empty()) {
-    // A wall particle carries the fluid mass of its share of a wall-thick strip, m ds / dx
-    // (it matters only with walls.in_density).
+    // A repulsive wall particle carries the fluid mass of its share of a wall-thick strip,
+    // m ds / dx (it matters only with walls.in_density); a generalised one a lattice site's.
     const double dx = scene.sim.smoothing_length / scene.lattice.h_over_dx;
-    sph::append_walls(particles, walls, particles.mass[0] * scene.walls.spacing / dx,
-                      scene.sim.fluid.rest_density);
+    const double mass = scene.sim.walls.generalised()
+                            ? particles.mass[0]
+                            : particles.mass[0] * scene.walls.spacing / dx;
+    sph::append_walls(particles, walls, mass, scene.sim.fluid.rest_density);
   }
   if (!scene.output.dye.empty()) {
     // The dye at each particle's starting place; it moves with the particle from there.

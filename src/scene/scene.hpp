@@ -59,6 +59,7 @@ struct Scene {
   std::string velocity_u = "0";  ///< muParser expression for the initial u(x, y) [length/time]
   std::string velocity_v = "0";  ///< muParser expression for the initial v(x, y) [length/time]
   sph::WallLayout walls;         ///< where wall particles go; their force is sim.walls
+  int wall_layers = 0;           ///< generalised walls: layers beyond each walled edge
   std::string wall_region;       ///< muParser expression; walls on the outline of where it is
                                  ///< != 0 (a solid the fluid does not fill); "" = none
   OutputParams output;           ///< output settings

@@ -75,6 +75,10 @@ std::string_view to_string(DensityDiffusion v) {
   return "unknown";
 }
 
+std::string_view to_string(WallModel v) {
+  return v == WallModel::generalised ? "generalised" : "repulsive";
+}
+
 }  // namespace sph
 
 // ---------------------------------------------------------------------------------------------
@@ -139,15 +143,6 @@ void check_combinations(const SimulationParams& p, bool walls) {
     fail("fluid.gamma",
          "must be > 1 with the Tait equation of state, got " + shortest(fluid.gamma));
   }
-  // METHOD.md "Momentum": + g. Along a periodic axis g has no potential (the fluid would
-  // gain energy at every lap), so gravity is only for closed axes.
-  for (const auto& [field, g, periodic] :
-       {std::tuple{"fluid.gravity_x", fluid.gravity_x, p.domain.periodic_x},
-        std::tuple{"fluid.gravity_y", fluid.gravity_y, p.domain.periodic_y}}) {
-    if (g != 0.0 && periodic) {
-      fail(field, "gravity along a periodic axis is not supported (close that axis, with walls)");
-    }
-  }
   if (fluid.initial_density != InitialDensity::summation &&
       fluid.density != DensityMethod::continuity) {
     fail("fluid.initial_density",
@@ -166,6 +161,17 @@ void check_combinations(const SimulationParams& p, bool walls) {
   if (walls && p.walls.cutoff > 2.0 * p.smoothing_length) {
     fail("walls.cutoff", "must lie in (0, 2h] = (0, " + shortest(2.0 * p.smoothing_length) +
                              "], got " + shortest(p.walls.cutoff));
+  }
+  if (walls && p.walls.generalised()) {
+    // The layers must cover the support of a fluid particle on the wall's face.
+    if (!(p.walls.thickness >= 2.0 * p.smoothing_length * (1.0 - 1e-9))) {
+      fail("walls.thickness",
+           "must be >= the kernel support 2h = " + shortest(2.0 * p.smoothing_length) + ", got " +
+               shortest(p.walls.thickness));
+    }
+    for (const double speed : p.walls.side_speed) {
+      if (!std::isfinite(speed)) fail("walls.side_speed", "must be finite");
+    }
   }
   if (p.shifting.active()) {
     // The shift moves particles down the concentration gradient: with continuity density the
@@ -248,11 +254,17 @@ void check_params(const SimulationParams& p, const Particles& particles) {
                             [](ParticleKind k) { return k == ParticleKind::fluid; })) {
     fail("", "no fluid particles, only walls");
   }
-  // Along a closed axis nothing wraps: every particle must start inside the box.
+  // Along a closed axis nothing wraps: every particle must start inside the box, but for
+  // the particles of generalised walls, which lie outside it by at most their thickness.
   for (std::size_t i = 0; i < particles.x.size() && i < particles.y.size(); ++i) {
-    if ((!p.domain.periodic_x && !(particles.x[i] >= 0.0 && particles.x[i] <= p.domain.width)) ||
-        (!p.domain.periodic_y && !(particles.y[i] >= 0.0 && particles.y[i] <= p.domain.height))) {
-      fail("", "a particle lies outside the box along a closed axis");
+    const bool outer_wall = p.walls.generalised() && i < particles.kind.size() &&
+                            particles.kind[i] == ParticleKind::wall;
+    const double margin = outer_wall ? p.walls.thickness : 0.0;
+    auto inside = [&](double v, double length) { return v >= -margin && v <= length + margin; };
+    if ((!p.domain.periodic_x && !inside(particles.x[i], p.domain.width)) ||
+        (!p.domain.periodic_y && !inside(particles.y[i], p.domain.height))) {
+      fail("", outer_wall ? "a wall particle lies outside the box by more than walls.thickness"
+                          : "a particle lies outside the box along a closed axis");
     }
   }
   if (particles.size() == 0) fail("", "no particles");

@@ -6,6 +6,7 @@
 /// Units: the core is unit-agnostic but consistent; the shipped scenes use a unit box
 /// (length L), unit speed U and unit rest density. "density" is a 2-D (areal) density.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -87,6 +88,7 @@ enum class InitialDensity {
   summation,    ///< (S-11) of the initial particles (deficient near a free surface)
   rest,         ///< rho0 everywhere
   hydrostatic,  ///< p(rho) - p(rho0) = rho0 |g| d, d the depth below the highest fluid particle
+                ///< (with generalised walls: below the surface dx/2 above it)
 };
 
 /// Density diffusion in the continuity equation (delta-SPH), docs/NUMERICS.md "Density
@@ -119,14 +121,36 @@ struct FluidParams {
   /// du/drho = (p - pb)/rho^2 and the total energy stays conserved.
   double background_pressure = 0.0;
   /// Body force per unit mass g, the "+ g" of the momentum equation (METHOD.md "Momentum")
-  /// [length/time^2]; zero = off. Only along non-periodic axes (it has no potential along a
-  /// periodic one).
+  /// [length/time^2]; zero = off. Along a closed axis its potential -m g . r is part of the
+  /// total energy; along a periodic one (a channel driven by a pressure gradient, as in
+  /// Morris et al. 1997's Poiseuille flow) it has none, and its power sum m g . v is
+  /// counted, with the opposite sign, in the dissipated energy instead.
   double gravity_x = 0.0;
   double gravity_y = 0.0;
   InitialDensity initial_density = InitialDensity::summation;  ///< continuity density only
   DiffusionParams diffusion;  ///< continuity density only; off by default
   bool has_gravity() const { return gravity_x != 0.0 || gravity_y != 0.0; }
 };
+
+/// How wall particles act on the fluid.
+///  - repulsive: the force (S-22) of Monaghan (1994) below (WallForceLaw), one row of
+///    particles on the box's edges or on segments and outlines inside it;
+///  - generalised: the wall of Adami, Hu & Adams (2012), METHOD-NEXT.md "Generalised wall
+///    boundary": layers of wall particles just outside the box's closed edges, as deep as the
+///    kernel support, continuing the fluid's square lattice; each evaluation gives every
+///    wall particle w the pressure extrapolated from the fluid particles f around it (Adami
+///    et al. 2012 eq. 27, Shepard-weighted, with the body force),
+///        p_w = [sum_f p_f W_wf + g . sum_f rho_f (r_w - r_f) W_wf] / sum_f W_wf,
+///    its density from p_w by the inverse of the equation of state, and, at a no-slip wall,
+///    the velocity 2 v_wall - sum_f v_f W_wf / sum_f W_wf (eq. 22-23) in the viscous terms.
+///    The fluid then feels the walls through its ordinary sums: the wall mass joins the
+///    density, the pressure term of the momentum equation, the continuity rate (with the
+///    wall's own velocity) and, at no-slip walls, the viscous terms; at free-slip walls
+///    there is no viscous interaction (Adami et al. 2012, section 2.3).
+enum class WallModel { repulsive, generalised };
+
+/// The box's edges, in the order of the per-side arrays of WallParams.
+enum class WallSide : std::uint8_t { left = 0, right = 1, bottom = 2, top = 3 };
 
 /// Wall particles (ParticleKind::wall) and their repulsive force, (S-22) in the form of
 /// Monaghan (1994): a wall particle at distance r < r0 pushes a fluid particle with
@@ -142,6 +166,18 @@ struct WallParams {
   /// Wall particles also join the fluid's density (summation, or the continuity rate) with
   /// their mass, and so the pressure term (METHOD.md "Momentum" with p_j/rho_j^2 = 0).
   bool in_density = false;
+  WallModel model = WallModel::repulsive;  ///< repulsive (S-22) or generalised (Adami 2012)
+  /// Generalised walls: how far their particles reach outside the box's closed edges
+  /// [length] (a particle farther out is refused), at least the kernel support 2h.
+  double thickness = 0.0;
+  /// Generalised walls: the tangential velocity of each side [length/time], along +y for
+  /// left and right, along +x for bottom and top (a sliding lid; the particles stay in
+  /// place). A wall particle belongs to the side it lies beyond (bottom or top in the
+  /// corners: wall_side()).
+  std::array<double, 4> side_speed{};
+  /// Generalised walls: no-slip (true) or free-slip (false) per side, in WallSide order.
+  std::array<bool, 4> no_slip{true, true, true, true};
+  bool generalised() const { return model == WallModel::generalised; }
 };
 
 /// Where wall particles are laid (the scene's [walls] group); see walls.hpp.
@@ -263,7 +299,7 @@ std::span<const FieldRule> field_rules();
 const FieldRule& field_rule(std::string_view field);
 
 /// The checks of the parameters alone: every FieldRule, then the rules that tie fields
-/// together (the Tait gamma, gravity along a periodic axis, the wall exponents and cutoff,
+/// together (the Tait gamma, the wall exponents and cutoff,
 /// shifting and the density method). `walls`: the particles include wall particles.
 /// \throws ParamError naming the first field that fails
 void check_fields(const SimulationParams& p, bool walls);
@@ -280,5 +316,6 @@ std::string_view to_string(Lattice v);
 std::string_view to_string(InitialDensity v);
 std::string_view to_string(KernelKind v);
 std::string_view to_string(DensityDiffusion v);
+std::string_view to_string(WallModel v);
 
 }  // namespace sph

@@ -30,6 +30,17 @@ class EquationOfStateModel {
     return reference_pressure_ * (std::pow(density / rest_density_, gamma_) - 1.0);  // (S-16)
   }
 
+  /// rho(p), the inverse of pressure() [mass/length^2]: gamma p / c^2 for (S-15),
+  /// rho0 (1 + p/p0)^(1/gamma) for (S-16). NaN where no density has that pressure
+  /// (p < 0 for (S-15), p <= -p0 for (S-16)).
+  double density(double pressure) const {
+    if (kind_ == EquationOfState::isothermal) {
+      return pressure >= 0.0 ? pressure / c2_over_gamma_ : std::nan("");  // (S-15)
+    }
+    const double base = 1.0 + pressure / reference_pressure_;  // (S-16)
+    return base > 0.0 ? rest_density_ * std::pow(base, 1.0 / gamma_) : std::nan("");
+  }
+
   /// u(rho), specific internal energy [length^2/time^2], zero at rho0, with
   /// du/drho = (p - pb)/rho^2: the background pressure pb adds pb (1/rho - 1/rho0).
   double internal_energy(double density) const {

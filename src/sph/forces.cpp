@@ -47,15 +47,20 @@ std::array<double, 2> hydrostatic_gradient(const ForceModel& model) {
   if (model.diffusion.form != DensityDiffusion::fourtakas) return {0.0, 0.0};
   const double rho0 = model.rest_density;
   const double factor = rho0 / model.eos.sound_speed_squared(rho0);
-  return {factor * model.gravity_x, factor * model.gravity_y};
+  // Along a periodic axis g drives a flow against friction, not a hydrostatic gradient.
+  return {model.domain.periodic_x ? 0.0 : factor * model.gravity_x,
+          model.domain.periodic_y ? 0.0 : factor * model.gravity_y};
 }
 
 }  // namespace
 
-/// The fixed wall particles in the cell order of their own grid.
+/// The fixed wall particles in the cell order of their own grid, with (generalised walls)
+/// their prescribed velocity and whether they are no-slip.
 struct ForceEvaluator::Walls {
   NeighborGrid grid;
   std::vector<double> x, y, mass;
+  std::vector<double> vx, vy;
+  std::vector<std::uint8_t> no_slip;
 };
 
 void ForceEvaluator::set_walls(const double* x, const double* y, const double* mass,
@@ -65,18 +70,26 @@ void ForceEvaluator::set_walls(const double* x, const double* y, const double* m
     return;
   }
   auto walls = std::make_shared<Walls>(
-      Walls{NeighborGrid(model_.domain, model_.kernel.support_radius()), {}, {}, {}});
+      Walls{NeighborGrid(model_.domain, model_.kernel.support_radius()), {}, {}, {}, {}, {}, {}});
   walls->grid.build(x, y, n);
   for (const std::uint32_t k : walls->grid.sorted()) {
     walls->x.push_back(x[k]);
     walls->y.push_back(y[k]);
     walls->mass.push_back(mass[k]);
+    const bool generalised = model_.walls.generalised();
+    const std::array<double, 2> v = generalised
+                                        ? wall_velocity(model_.domain, model_.walls, x[k], y[k])
+                                        : std::array<double, 2>{0.0, 0.0};
+    walls->vx.push_back(v[0]);
+    walls->vy.push_back(v[1]);
+    const auto side = static_cast<std::size_t>(wall_side(model_.domain, x[k], y[k]));
+    walls->no_slip.push_back(generalised && model_.walls.no_slip[side] ? 1 : 0);
   }
   walls_ = std::move(walls);
 }
 
 double ForceEvaluator::wall_energy(const Particles& p, std::size_t fluid_count) const {
-  if (!walls_) return 0.0;
+  if (!walls_ || model_.walls.generalised()) return 0.0;
   const WallForceLaw law(model_.walls);
   const NeighborGrid& grid = walls_->grid;
   const auto& start = grid.cell_start();
@@ -149,7 +162,8 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   // sum[k] is sum_j m_j f(q_ij), or sum_j f(q_ij) when the masses are all common_mass.
   const double sum_mass = uniform ? common_mass : 1.0;
 
-  const bool wall_density = walls_ && model_.walls.in_density;
+  // Generalised walls always join the density (Adami et al. 2012 sum over all particles).
+  const bool wall_density = walls_ && (model_.walls.in_density || model_.walls.generalised());
   if (!wall_density) {
 #pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
     for (std::int64_t k = 0; k < n; ++k) {
@@ -304,15 +318,151 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   return rate;
 }
 
-void ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
+void ForceEvaluator::extrapolate_walls(const Particles& p, const NeighborGrid& grid) {
+  // Adami, Hu & Adams (2012) eq. 27 (METHOD-NEXT.md "Generalised wall boundary"), with the
+  // walls at constant velocity (a_w = 0): p_w = [sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf] /
+  // sum_f W_wf, r_wf = r_w - r_f; eq. 22-23: v~_w = 2 v_w - sum_f v_f W_wf / sum_f W_wf.
+  const Walls& walls = *walls_;
+  const std::size_t count = walls.x.size();
+  wall_p_over_rho2_.resize(count);
+  wall_density_.resize(count);
+  wall_ghost_vx_.resize(count);
+  wall_ghost_vy_.resize(count);
+  const Kernel& kernel = model_.kernel;
+  const EquationOfStateModel& eos = model_.eos;
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  const double gx = model_.gravity_x, gy = model_.gravity_y;
+  const double rho0 = model_.rest_density;
+  const double pb = eos.background_pressure();
+  // A wall under tension: the inverse EOS has no density below p(0) for (S-15), near -p0
+  // for (S-16); p_w is held at p(rho0 / 2) or above.
+  const double lowest_pressure = eos.pressure(0.5 * rho0);
+  const std::uint32_t* start = grid.cell_start().data();
+  for_each_cell(
+      walls.grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
+        const Stencil stencil = grid.stencil(cell);  // the fluid's, same cells
+        for (std::uint32_t w = k0; w < k1; ++w) {
+          const double xw = walls.x[w], yw = walls.y[w];
+          double sum_w = 0.0, sum_p = 0.0, sum_rx = 0.0, sum_ry = 0.0;
+          double sum_vx = 0.0, sum_vy = 0.0;
+          for (const StencilSegment& s : stencil) {
+            for (std::uint32_t f = start[s.first_cell]; f < start[s.last_cell + 1]; ++f) {
+              const double dx = (xw - p.x[f]) - s.shift_x, dy = (yw - p.y[f]) - s.shift_y;
+              const double r2 = dx * dx + dy * dy;
+              if (r2 >= support2) continue;
+              const double wf = kernel.value(std::sqrt(r2));
+              sum_w += wf;
+              sum_p += p.pressure[f] * wf;
+              sum_rx += p.density[f] * dx * wf;
+              sum_ry += p.density[f] * dy * wf;
+              sum_vx += p.vx[f] * wf;
+              sum_vy += p.vy[f] * wf;
+            }
+          }
+          double pressure = eos.pressure(rho0);  // no fluid near: never felt
+          double ghost_vx = walls.vx[w], ghost_vy = walls.vy[w];
+          if (sum_w > 0.0) {
+            pressure = std::max(lowest_pressure, (sum_p + gx * sum_rx + gy * sum_ry) / sum_w);
+            if (walls.no_slip[w] != 0) {
+              ghost_vx = 2.0 * walls.vx[w] - sum_vx / sum_w;
+              ghost_vy = 2.0 * walls.vy[w] - sum_vy / sum_w;
+            }
+          }
+          const double density = eos.density(pressure);  // Adami et al. eq. 28
+          wall_density_[w] = density;
+          wall_p_over_rho2_[w] = (pressure - pb) / (density * density);
+          wall_ghost_vx_[w] = ghost_vx;
+          wall_ghost_vy_[w] = ghost_vy;
+        }
+      });
+}
+
+double ForceEvaluator::generalised_wall_sweep(Particles& p, const NeighborGrid& grid) {
+  extrapolate_walls(p, grid);
+  const Walls& walls = *walls_;
+  const auto n = static_cast<std::int64_t>(grid.cell_start().back());
+  wall_heating_.assign(static_cast<std::size_t>(n), 0.0);
+  const Kernel& kernel = model_.kernel;
+  const double h = kernel.smoothing_length();
+  const double support2 = kernel.support_radius() * kernel.support_radius();
+  const ViscosityParams& viscous = model_.viscosity;
+  const bool artificial = viscous.artificial(), laminar = viscous.laminar();
+  const double alpha_c = viscous.alpha * model_.sound_speed, beta = viscous.beta;
+  const double eta2_h2 = viscous.eta2 * h * h;
+  const double nu = viscous.kinematic, laminar_guard = viscous.laminar_eta2 * h * h;
+  const bool continuity = model_.density_method == DensityMethod::continuity;
+  const std::uint32_t* wall_start = walls.grid.cell_start().data();
+  for_each_cell(grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
+    const Stencil stencil = walls.grid.stencil(cell);
+    for (std::uint32_t i = k0; i < k1; ++i) {
+      const double xi = p.x[i], yi = p.y[i], vxi = p.vx[i], vyi = p.vy[i];
+      const double rhoi = p.density[i], pi_over_rho2 = pressure_over_rho2_[i];
+      double sum_ax = 0.0, sum_ay = 0.0, rate = 0.0, rate_for_energy = 0.0;
+      for (const StencilSegment& s : stencil) {
+        for (std::uint32_t w = wall_start[s.first_cell]; w < wall_start[s.last_cell + 1]; ++w) {
+          const double dx = (xi - walls.x[w]) - s.shift_x, dy = (yi - walls.y[w]) - s.shift_y;
+          const double r2 = dx * dx + dy * dy;
+          if (r2 >= support2) continue;
+          const double f = kernel.gradient_factor(std::sqrt(r2));  // grad_i W_iw = f r_iw
+          const double mw = walls.mass[w];
+          // The momentum equation's pressure term (METHOD.md "Momentum") with the wall's
+          // extrapolated P_w = (p_w - pb) / rho_w^2.
+          double term = pi_over_rho2 + wall_p_over_rho2_[w];
+          // (S-3): the wall's mass moving at its own velocity; summation density (S-11)
+          // changes by v_i . grad W as the wall particles stay in place.
+          const double cvx = vxi - (continuity ? walls.vx[w] : 0.0);
+          const double cvy = vyi - (continuity ? walls.vy[w] : 0.0);
+          const double v_grad = f * (cvx * dx + cvy * dy);
+          rate_for_energy += mw * v_grad;
+          if (continuity) rate += mw * v_grad;
+          if (walls.no_slip[w] != 0) {
+            // The viscous terms against the wall's velocity v~_w (Adami et al. eq. 23).
+            const double rhow = wall_density_[w];
+            const double dvx = vxi - wall_ghost_vx_[w], dvy = vyi - wall_ghost_vy_[w];
+            if (artificial) {
+              // (S-20, S-21) for approaching pairs.
+              const double mu = h * std::min(dvx * dx + dvy * dy, 0.0) / (r2 + eta2_h2);
+              term += (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + rhow));
+            }
+            if (laminar) {
+              // Morris, Fox & Zhu (1997) eq. 8 with mu = rho nu, as in the fluid sweep.
+              const double k =
+                  nu * (rhoi + rhow) * (f * r2) / ((rhoi * rhow) * (r2 + laminar_guard));
+              sum_ax += mw * k * dvx;
+              sum_ay += mw * k * dvy;
+            }
+          }
+          sum_ax -= mw * term * f * dx;
+          sum_ay -= mw * term * f * dy;
+        }
+      }
+      p.ax[i] += sum_ax;
+      p.ay[i] += sum_ay;
+      if (continuity) p.density_rate[i] += rate;
+      // The power of the walls on particle i's kinetic and internal energy,
+      // m_i [v_i . a_i^wall + P_i (d rho_i/dt)^wall]: heating is its negative.
+      wall_heating_[static_cast<std::size_t>(i)] =
+          -p.mass[i] * (vxi * sum_ax + vyi * sum_ay + pi_over_rho2 * rate_for_energy);
+    }
+  });
+  double heating = 0.0;  // serial, in cell order: deterministic
+  for (const double value : wall_heating_)
+    heating += value;
+  return heating;
+}
+
+double ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
   const double gx = model_.gravity_x, gy = model_.gravity_y;
   const auto n = static_cast<std::int64_t>(grid.cell_start().back());
   double* ax = p.ax.data();
   double* ay = p.ay.data();
-  if (walls_) {
-    if (walls_->grid.cell_count() != grid.cell_count()) {
-      throw std::logic_error("wall grid and fluid grid differ");
-    }
+  double heating = 0.0;
+  if (walls_ && walls_->grid.cell_count() != grid.cell_count()) {
+    throw std::logic_error("wall grid and fluid grid differ");
+  }
+  if (walls_ && model_.walls.generalised()) {
+    heating = generalised_wall_sweep(p, grid);
+  } else if (walls_) {
     const WallForceLaw law(model_.walls);
     const bool in_density = model_.walls.in_density;
     const bool continuity = model_.density_method == DensityMethod::continuity;
@@ -374,14 +524,23 @@ void ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
       ax[k] += gx;
       ay[k] += gy;
     }
+    // Along a periodic axis g has no potential: its power sum_i m_i g . v_i is counted as
+    // (negative) heating instead (FluidParams::gravity_x). Serial, in cell order.
+    const double px = model_.domain.periodic_x ? gx : 0.0;
+    const double py = model_.domain.periodic_y ? gy : 0.0;
+    if (px != 0.0 || py != 0.0) {
+      for (std::int64_t k = 0; k < n; ++k)
+        heating -= p.mass[k] * (px * p.vx[k] + py * p.vy[k]);
+    }
   }
+  return heating;
 }
 
 double ForceEvaluator::evaluate(Particles& particles, const NeighborGrid& grid) {
   density_sweep(particles, grid);
-  const double heating_rate = force_sweep(particles, grid);
+  double heating_rate = force_sweep(particles, grid);
   if (walls_ || model_.gravity_x != 0.0 || model_.gravity_y != 0.0) {
-    external_sweep(particles, grid);
+    heating_rate += external_sweep(particles, grid);
   }
   return heating_rate;
 }

@@ -85,8 +85,13 @@ class ForceEvaluator {
   void density_sweep(Particles& particles, const NeighborGrid& grid);
   double force_sweep(Particles& particles, const NeighborGrid& grid);
   /// Adds the wall force (and, with WallParams::in_density, the walls' pressure term and
-  /// density rate) and the body force to the accelerations of force_sweep().
-  void external_sweep(Particles& particles, const NeighborGrid& grid);
+  /// density rate), or the terms of generalised walls (WallModel::generalised), and the
+  /// body force to the accelerations of force_sweep(). Returns the heating rate of the
+  /// generalised walls: minus the power with which they change the fluid's kinetic and
+  /// internal energy (their pressure is extrapolated, not derived from a potential, and a
+  /// sliding lid does work), so that total_energy stays a check of the time integration; 0
+  /// for the repulsive walls, whose potential is counted in wall_energy().
+  double external_sweep(Particles& particles, const NeighborGrid& grid);
 
   const ForceModel& model() const { return model_; }
 
@@ -100,6 +105,16 @@ class ForceEvaluator {
   std::vector<double> density_gradient_x_, density_gradient_y_;
   std::vector<double> inverse_density_;  ///< 1 / rho for the diffusion's pair terms
   void density_gradient(const Particles& particles, const NeighborGrid& grid);
+  /// Generalised walls: the pressure, density and (no-slip) velocity of every wall particle
+  /// from the fluid around it (WallModel::generalised), into the wall_ arrays below.
+  void extrapolate_walls(const Particles& particles, const NeighborGrid& grid);
+  /// Generalised walls: extrapolate_walls(), then their terms on every fluid particle;
+  /// returns their heating rate (external_sweep()).
+  double generalised_wall_sweep(Particles& particles, const NeighborGrid& grid);
+  /// Per wall particle (in the walls' cell order), each evaluation: (p_w - pb) / rho_w^2,
+  /// rho_w, and the velocity v~_w of the viscous terms.
+  std::vector<double> wall_p_over_rho2_, wall_density_, wall_ghost_vx_, wall_ghost_vy_;
+  std::vector<double> wall_heating_;  ///< per fluid particle, of generalised walls
   struct Walls;
   std::shared_ptr<const Walls> walls_;  ///< null: no walls
 };

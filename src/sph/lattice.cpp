@@ -72,11 +72,14 @@ Particles build_lattice(SimulationParams& sim, const LatticeParams& params,
 
   // Along a periodic axis the sites sit at (i + 1/2) step and tile the period; along a
   // closed one at i step, i = 1 .. n - 1, so that the outermost sites are one step (the
-  // default wall cutoff r0) from walls on the edges.
-  const int columns = domain.periodic_x ? layout.columns : layout.columns - 1;
-  const int rows = domain.periodic_y ? layout.rows : layout.rows - 1;
-  const double first_x = domain.periodic_x ? 0.5 : 1.0;
-  const double first_y = domain.periodic_y ? 0.5 : 1.0;
+  // default wall cutoff r0) from repulsive walls on the edges; with generalised walls at
+  // (i + 1/2) step too, the walls' sites continuing the lattice beyond the edges.
+  const bool centred = sim.walls.generalised();
+  const bool centred_x = domain.periodic_x || centred, centred_y = domain.periodic_y || centred;
+  const int columns = centred_x ? layout.columns : layout.columns - 1;
+  const int rows = centred_y ? layout.rows : layout.rows - 1;
+  const double first_x = centred_x ? 0.5 : 1.0;
+  const double first_y = centred_y ? 0.5 : 1.0;
 
   Particles particles;
   for (int row = 0; row < rows; ++row) {

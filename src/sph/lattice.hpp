@@ -39,7 +39,9 @@ double lattice_mass(const LatticeLayout& layout, double smoothing_length, double
 /// Lays the particles: sites where `fill` holds, displaced by the seeded jitter (wrapped
 /// into the box), with velocity `velocity` at the displaced position. Along a periodic axis
 /// the sites are at (i + 1/2) step, i = 0 .. n - 1; along a closed one at i step,
-/// i = 1 .. n - 1 (one step from each edge, where walls go). Sets
+/// i = 1 .. n - 1 (one step from each edge, where repulsive walls go), or, with generalised
+/// walls (WallModel::generalised), at (i + 1/2) step as well (half a step from the wall's
+/// face, the edge, with the wall's own sites beyond it). Sets
 /// `sim.smoothing_length` from the layout. Density and pressure are left for the
 /// simulation to compute.
 Particles build_lattice(SimulationParams& sim, const LatticeParams& params,

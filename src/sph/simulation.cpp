@@ -166,9 +166,15 @@ struct Simulation::Impl {
     if (!identity) state.particles.permute(by_kind);
     const double w = params.domain.width, hgt = params.domain.height;
     for (std::size_t i = fluid; i < n; ++i) {
-      // Wall particles never move (METHOD.md "Momentum": they only exert F_ij).
-      state.particles.vx[i] = state.particles.vy[i] = state.particles.ax[i] =
-          state.particles.ay[i] = 0.0;
+      // Wall particles never move (METHOD.md "Momentum": they only exert F_ij); a generalised
+      // wall carries its prescribed (tangential) velocity all the same.
+      const std::array<double, 2> v =
+          params.walls.generalised() ? wall_velocity(params.domain, params.walls,
+                                                     state.particles.x[i], state.particles.y[i])
+                                     : std::array<double, 2>{0.0, 0.0};
+      state.particles.vx[i] = v[0];
+      state.particles.vy[i] = v[1];
+      state.particles.ax[i] = state.particles.ay[i] = 0.0;
       state.particles.density_rate[i] = 0.0;
       if (params.domain.periodic_x) state.particles.x[i] = wrap_periodic(state.particles.x[i], w);
       if (params.domain.periodic_y) state.particles.y[i] = wrap_periodic(state.particles.y[i], hgt);
@@ -178,11 +184,15 @@ struct Simulation::Impl {
   }
 
   /// InitialDensity::hydrostatic: p(rho_i) - p(rho0) = rho0 |g| d_i, d_i the depth below
-  /// the highest fluid particle along g (dp/dd = rho0 |g|, the weakly compressible
+  /// the highest fluid particle along g (with generalised walls, below the free surface half
+  /// a lattice spacing above it) (dp/dd = rho0 |g|, the weakly compressible
   /// hydrostatic balance; exact to O(|g| H / c^2)). The inverse of (S-15) is
   /// rho = rho0 + gamma dp / c^2, of (S-16) rho = rho0 (1 + dp / p0)^(1/gamma).
   void hydrostatic_density() {
-    const FluidParams& f = params.fluid;
+    // Only along closed axes: along a periodic one g drives a flow, with no column to weigh.
+    FluidParams f = params.fluid;
+    if (params.domain.periodic_x) f.gravity_x = 0.0;
+    if (params.domain.periodic_y) f.gravity_y = 0.0;
     const double g = std::hypot(f.gravity_x, f.gravity_y);
     if (g == 0.0) {
       std::fill_n(state.particles.density.begin(), fluid, f.rest_density);
@@ -195,6 +205,13 @@ struct Simulation::Impl {
     double top = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < fluid; ++i)
       top = std::max(top, height(i));
+    if (params.walls.generalised() && fluid > 0) {
+      // With generalised walls the lattice's sites stand for cells of side dx around them
+      // (the wall's face is dx/2 from the outermost row), so the free surface is dx/2 above
+      // the highest particle, dx = sqrt(m / rho0) the lattice spacing (to the lattice sum's
+      // rounding, far below 1 %).
+      top += 0.5 * std::sqrt(state.particles.mass[0] / f.rest_density);
+    }
     const double c2 = f.sound_speed * f.sound_speed;
     const double p0 = f.rest_density * c2 / f.gamma;  // (S-16) p0 = rho0 c0^2 / gamma
     for (std::size_t i = 0; i < fluid; ++i) {
@@ -272,7 +289,7 @@ struct Simulation::Impl {
       const double h = params.smoothing_length;
       dt = std::min(dt, 0.125 * h * h / params.fluid.viscosity.kinematic);
     }
-    if (fluid == state.particles.size()) return dt;
+    if (fluid == state.particles.size() || params.walls.generalised()) return dt;
     // The wall's own Courant bound: a fluid particle in one wall particle's field
     // oscillates about r0 with omega^2 = phi''(r0) = (p1 - p2) D / r0^2 (WallForceLaw);
     // dt <= C / omega keeps 2 pi / C steps per period (25 at C = 0.25).
@@ -484,10 +501,14 @@ struct Simulation::Impl {
                  pax[i] * 0.0 + pay[i] * 0.0 ==
              0.0;
     };
-    // Along a closed axis the walls must keep the fluid in.
+    // Along a closed axis the walls must keep the fluid in: inside the box, or, with
+    // generalised walls, short of their first layer of particles, dx/2 beyond the box's edge
+    // (a fluid particle may come closer to the wall particles than its initial dx/2).
+    const double margin =
+        params.walls.generalised() && fluid > 0 ? 0.5 * std::sqrt(p.mass[0] / rho0) : 0.0;
     auto outside = [=](std::size_t i) {
-      return (closed_x & !((px[i] >= 0.0) & (px[i] <= w))) |
-             (closed_y & !((py[i] >= 0.0) & (py[i] <= hgt)));
+      return (closed_x & !((px[i] >= -margin) & (px[i] <= w + margin))) |
+             (closed_y & !((py[i] >= -margin) & (py[i] <= hgt + margin)));
     };
     auto good = [=](std::size_t i) {
       return finite(i) & (prho[i] >= low) & (prho[i] <= high) & !outside(i);
@@ -515,7 +536,9 @@ struct Simulation::Impl {
         why << "non-finite state at particle " << p.id[i];
       } else if (outside(i)) {
         why << "fluid particle " << p.id[i] << " at (" << p.x[i] << ", " << p.y[i]
-            << ") left the box through a wall (walls.strength too low, or time.cfl too high?)";
+            << ") left the box through a wall ("
+            << (params.walls.generalised() ? "time.cfl too high?)"
+                                           : "walls.strength too low, or time.cfl too high?)");
       } else {
         why << "density " << p.density[i] << " at particle " << p.id[i] << " left the band [" << low
             << ", " << high << "] (time.max_density_deviation)";
@@ -628,7 +651,12 @@ Diagnostics Simulation::diagnostics() const {
   d.dissipated_energy = impl_->state.dissipated_energy;
   d.dt_force_violations = impl_->state.last_force_violations;
   d.wall_energy = impl_->evaluator.wall_energy(impl_->state.particles, impl_->fluid);
-  measure(impl_->state.particles, impl_->params.fluid, d, impl_->threads);
+  // The potential -m g . r only along closed axes (along a periodic one g's work is in the
+  // dissipated energy: FluidParams::gravity_x).
+  FluidParams potential = impl_->params.fluid;
+  if (impl_->params.domain.periodic_x) potential.gravity_x = 0.0;
+  if (impl_->params.domain.periodic_y) potential.gravity_y = 0.0;
+  measure(impl_->state.particles, potential, d, impl_->threads);
   return d;
 }
 

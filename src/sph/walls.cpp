@@ -1,6 +1,7 @@
 #include "walls.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <set>
@@ -121,6 +122,67 @@ std::vector<WallPoint> wall_points(const Domain& d, const WallLayout& layout,
     points.push_back(p);
   }
   return points;
+}
+
+std::vector<WallPoint> generalised_wall_points(const Domain& d, const WallLayout& layout,
+                                               const LatticeLayout& lattice, double thickness) {
+  if (!(thickness > 0.0)) throw std::invalid_argument("wall thickness must be positive");
+  if ((layout.left || layout.right) && d.periodic_x) {
+    throw std::invalid_argument("a wall along x = 0 or x = width needs a closed x axis");
+  }
+  if ((layout.bottom || layout.top) && d.periodic_y) {
+    throw std::invalid_argument("a wall along y = 0 or y = height needs a closed y axis");
+  }
+  if (!layout.segments.empty()) {
+    throw std::invalid_argument(
+        "generalised walls lie along the box's edges only, not on segments");
+  }
+  // Layers to reach the thickness (a relative margin, so that 3 dx covers 3 dx).
+  const auto layers = [&](double step) {
+    return static_cast<long>(std::ceil(thickness / step * (1.0 - 1e-9)));
+  };
+  const long lx = layers(lattice.step_x), ly = layers(lattice.step_y);
+  const long columns = lattice.columns, rows = lattice.rows;
+  const long i0 = layout.left ? -lx : 0, i1 = columns + (layout.right ? lx : 0);
+  const long j0 = layout.bottom ? -ly : 0, j1 = rows + (layout.top ? ly : 0);
+  std::vector<WallPoint> points;
+  for (long j = j0; j < j1; ++j) {
+    for (long i = i0; i < i1; ++i) {
+      if (i >= 0 && i < columns && j >= 0 && j < rows) continue;  // the fluid's own sites
+      points.push_back({(static_cast<double>(i) + 0.5) * lattice.step_x,
+                        (static_cast<double>(j) + 0.5) * lattice.step_y});
+    }
+  }
+  return points;
+}
+
+WallSide wall_side(const Domain& d, double x, double y) {
+  if (y < 0.0) return WallSide::bottom;
+  if (y > d.height) return WallSide::top;
+  if (x < 0.0) return WallSide::left;
+  if (x > d.width) return WallSide::right;
+  // Inside the box (not where generalised_wall_points() lays them): the nearest closed edge.
+  std::array<std::pair<double, WallSide>, 4> edges{};
+  std::size_t count = 0;
+  if (!d.periodic_y) {
+    edges[count++] = {y, WallSide::bottom};
+    edges[count++] = {d.height - y, WallSide::top};
+  }
+  if (!d.periodic_x) {
+    edges[count++] = {x, WallSide::left};
+    edges[count++] = {d.width - x, WallSide::right};
+  }
+  if (count == 0) return WallSide::bottom;
+  return std::min_element(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(count),
+                          [](const auto& a, const auto& b) { return a.first < b.first; })
+      ->second;
+}
+
+std::array<double, 2> wall_velocity(const Domain& d, const WallParams& walls, double x, double y) {
+  const WallSide side = wall_side(d, x, y);
+  const double speed = walls.side_speed[static_cast<std::size_t>(side)];
+  if (side == WallSide::bottom || side == WallSide::top) return {speed, 0.0};
+  return {0.0, speed};
 }
 
 FillFunction clear_of_walls(FillFunction fill, const Domain& domain,

@@ -86,6 +86,27 @@ using WallPoint = std::array<double, 2>;
 std::vector<WallPoint> wall_points(const Domain& domain, const WallLayout& layout,
                                    const FillFunction& region = {});
 
+/// The particles of generalised walls (WallModel::generalised): the sites of the fluid's
+/// square lattice `lattice` (at (i + 1/2) step along every axis, like the fluid's own sites
+/// with these walls) continued outside the box beyond each requested closed edge, as many
+/// layers as reach `thickness` (ceil(thickness / step)), corner blocks where both edges of a
+/// corner have walls. Each particle then stands for the same volume as a fluid one, and
+/// the fluid's outermost sites lie step / 2 from the wall's face, the box's edge.
+/// Deterministic order. Throws std::invalid_argument for a side on a periodic axis, a segment
+/// or a region (the generalised walls are the box's edges only), or a non-positive thickness.
+std::vector<WallPoint> generalised_wall_points(const Domain& domain, const WallLayout& layout,
+                                               const LatticeLayout& lattice, double thickness);
+
+/// The edge a generalised wall particle at (x, y) lies beyond: bottom or top where y is
+/// outside [0, height] (so those walls span the corners, like a lid), else left or right;
+/// for a point inside the box, the nearest closed edge.
+WallSide wall_side(const Domain& domain, double x, double y);
+
+/// The prescribed velocity of a generalised wall particle at (x, y): its side's tangential
+/// speed (WallParams::side_speed) along the side.
+std::array<double, 2> wall_velocity(const Domain& domain, const WallParams& walls, double x,
+                                    double y);
+
 /// The fluid's fill restricted to sites that are outside `region` (if set) and farther than
 /// `cutoff` (r0) from every wall point, so that no fluid particle starts inside the wall's
 /// repulsion. O(1) per query (a cell grid of the wall points).
