@@ -1,15 +1,16 @@
 #!/usr/bin/env python3
 """Dam break: the surge front of assets/scenes/dam_break.toml against Martin & Moyce (1952).
 
-Usage: scripts/dam-break-front.py [--sph-render EXE] [--run DIR] [--reuse] [--out DIR]
-                                  [--set KEY=VALUE ...]
+Usage: scripts/dam-break-front.py [--scene NAME] [--sph-render EXE] [--run DIR] [--reuse]
+                                  [--out DIR] [--set KEY=VALUE ...]
 
-Runs the scene through sph-render (--no-render, a particle dump every --dump-every steps)
+Runs the scene (--scene: a shipped scene's name, default dam_break; dam_break_adami has
+the generalised walls) through sph-render (--no-render, a particle dump every --dump-every steps)
 into DIR (default: build/dam-break-run), or with --reuse reads a run already there, and
   - takes the front as x_f = max x of the fluid particles + dx/2 (a particle stands for
     the square dx wide around it), the column width a as x_f at t = 0 (so Z(0) = 1), and
     nondimensionalises as the experiment: Z = x_f / a, T = t sqrt(2 g / a);
-  - writes OUT/dam_break_front.csv (step, t, T, Z) and OUT/dam_break_front.png (the run's
+  - writes OUT/NAME_front.csv (step, t, T, Z) and OUT/NAME_front.png (the run's
     Z(T) with the experimental points of docs/validation/martin_moyce_1952.csv);
   - prints, at each experimental T up to the front's arrival at the far wall, the run's Z
     and its difference, and the time shift that best aligns the two.
@@ -68,6 +69,7 @@ def interpolate(xs, ys, x):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--scene", default="dam_break", help="a shipped scene's name")
     ap.add_argument("--sph-render", default=str(sph_render_path(ROOT / "build")))
     ap.add_argument("--run", default=str(ROOT / "build" / "dam-break-run"))
     ap.add_argument("--reuse", action="store_true", help="read the run in --run, do not rerun")
@@ -80,7 +82,9 @@ def main():
     import tomllib  # Python 3.11 (Debian 12's python3)
 
     run = Path(args.run)
-    scene = SCENES / "dam_break.toml"
+    scene = SCENES / f"{args.scene}.toml"
+    if "/" in args.scene or not scene.is_file():
+        sys.exit(f"dam-break-front: no shipped scene {args.scene!r} in {SCENES}")
     if not args.reuse:
         command = sph_render_command(args.sph_render, scene, run,
                                      sets=["output.csv_every=1"] + args.set,
@@ -121,7 +125,7 @@ def main():
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    with open(out / "dam_break_front.csv", "w", newline="") as f:
+    with open(out / f"{args.scene}_front.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["step", "t", "T", "Z"])
         for row in zip(steps, t, T, Z):
@@ -163,7 +167,7 @@ def main():
               f"over {best[2]} points)")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.plot(T, Z, "-", color="C0", label=f"sph2d, dam_break.toml (a/dx = {a / dx:.0f})")
+    ax.plot(T, Z, "-", color="C0", label=f"sph2d, {args.scene}.toml (a/dx = {a / dx:.0f})")
     ax.plot(T_exp, Z_exp, "o", color="C3", mfc="none",
             label="Martin & Moyce (1952), n$^2$ = 2 (transcribed)")
     if best:
@@ -179,8 +183,8 @@ def main():
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
-    fig.savefig(out / "dam_break_front.png", dpi=110)
-    print(f"dam-break-front: wrote {out / 'dam_break_front.csv'} and {out / 'dam_break_front.png'}")
+    fig.savefig(out / f"{args.scene}_front.png", dpi=110)
+    print(f"dam-break-front: wrote {out / f'{args.scene}_front.csv'} and {out / f'{args.scene}_front.png'}")
     return 0
 
 

@@ -1,5 +1,7 @@
 #include "app/frame_output.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
@@ -42,7 +44,13 @@ sph::render::RenderSettings frame_settings(const sph::scene::Scene& scene,
   settings.range_max = scene.output.color_max;
   settings.symmetric_range = scene.output.color_range_symmetric;
   if (settings.symmetric_range) settings.range_centre = scene.output.color_centre;
-  sph::render::set_flow_scales(settings, scene.sim.fluid, scene.sim.domain, initial_max_speed);
+  double wall_speed = 0.0;  // a sliding (generalised) wall drives a flow from rest
+  if (scene.sim.walls.generalised()) {
+    for (const double v : scene.sim.walls.side_speed)
+      wall_speed = std::max(wall_speed, std::abs(v));
+  }
+  sph::render::set_flow_scales(settings, scene.sim.fluid, scene.sim.domain, initial_max_speed,
+                               wall_speed);
   settings.rest_density = scene.sim.fluid.rest_density;
   settings.label = scene.output.color;
   if (scene.output.units == "SI") {

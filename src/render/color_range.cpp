@@ -39,11 +39,11 @@ std::optional<std::pair<double, double>> physical_color_range(Quantity quantity,
 }
 
 void set_flow_scales(RenderSettings& settings, const sph::FluidParams& fluid,
-                     const sph::Domain& domain, double initial_max_speed) {
+                     const sph::Domain& domain, double initial_max_speed, double wall_speed) {
   const sph::EquationOfStateModel eos(fluid);
   const double fall =
       2.0 * (std::abs(fluid.gravity_x) * domain.width + std::abs(fluid.gravity_y) * domain.height);
-  const double speed = std::max(initial_max_speed, std::sqrt(fall));
+  const double speed = std::max({initial_max_speed, std::sqrt(fall), std::abs(wall_speed)});
   const double sound = std::sqrt(eos.sound_speed_squared(fluid.rest_density));
   settings.flow_speed = std::isfinite(speed) ? speed : 0.0;
   settings.sound_speed = std::isfinite(sound) ? sound : 0.0;

@@ -75,9 +75,10 @@ struct AutoRangeInput {
 std::pair<double, double> auto_color_range(std::vector<double> values, const AutoRangeInput& in);
 
 /// Fills settings.flow_speed and sound_speed for auto_color_range: U = max(the initial
-/// maximum speed, the free-fall speed sqrt(2 (|g_x| W + |g_y| H)) across the box), c = c(rho0).
+/// maximum speed, the free-fall speed sqrt(2 (|g_x| W + |g_y| H)) across the box, the
+/// fastest sliding wall's |wall_speed|: a flow driven from rest), c = c(rho0).
 void set_flow_scales(RenderSettings& settings, const sph::FluidParams& fluid,
-                     const sph::Domain& domain, double initial_max_speed);
+                     const sph::Domain& domain, double initial_max_speed, double wall_speed = 0.0);
 
 /// The SI unit of a quantity's values: "kg/m^3", "m/s", "Pa", "1/s"; "" for id and custom.
 std::string si_unit(Quantity quantity);
