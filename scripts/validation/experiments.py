@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from common import (INTEGRATORS, SCENES, VISCOSITY, match_states, nearest_neighbour, num,
+from common import (INTEGRATORS, ROOT, SCENES, VISCOSITY, load_dump, match_states, nearest_neighbour, num,
                     tg_exact_speed, tg_l1, write_csv)
 
 # The studies below vary the assignment's plain method; the default scene (taylor_green.toml:
@@ -692,3 +692,230 @@ def pysph_viscous(runner, cfg, outdir, python):
     runner.log(f"  pysph_viscous: {len(rows)} runs")
     write_csv(outdir / "pysph_viscous.csv", rows, fields)
 
+
+
+# ---------------------------------------------------------------- walls (Adami et al. 2012)
+HYDRO = SCENES / "hydrostatic.toml"
+HYDRO_ADAMI = SCENES / "hydrostatic_adami.toml"
+POISEUILLE = SCENES / "poiseuille.toml"
+CAVITY = SCENES / "lid_driven_cavity.toml"
+GHIA = ROOT / "docs" / "validation" / "ghia_1982.csv"
+
+
+def tank_metrics(dump, dx, generalised, H=0.1, g=9.81, rho0=1000.0):
+    """The hydrostatic tank's state: mean |p - rho0 g d| over the particles deeper than
+    0.2 H and the largest |p - rho0 g d| below the surface row (over rho0 g H), the largest
+    speed (over sqrt(g H)), and the lowest row's height over dx. d is the depth below the
+    free surface: dx/2 above the highest particle with generalised walls (their lattice's
+    cells are dx wide around the sites), at the highest particle with the repulsive ones (the
+    definition of docs/validation/kernels_and_diffusion.md)."""
+    y, p = dump[:, 1], dump[:, 5]
+    surface = y.max() + (0.5 * dx if generalised else 0.0)
+    d = surface - y
+    dev = (p - rho0 * g * d) / (rho0 * g * H)
+    deep = d > 0.2 * H
+    below = y < y.max() - 0.5 * dx
+    return dict(pressure_error=float(np.mean(np.abs(dev[deep]))), pressure_bias=float(np.mean(dev[deep])),
+                pressure_max=float(np.max(np.abs(dev[below]))),
+                speed=float(np.max(np.hypot(dump[:, 2], dump[:, 3])) / math.sqrt(g * H)),
+                lowest_row=float(y.min() / dx))
+
+
+def walls_tank(runner, cfg, outdir):
+    """The hydrostatic tank with each wall model (hydrostatic.toml: repulsive (S-22);
+    hydrostatic_adami.toml: generalised) at tank_dx to tank_t_end: tank_metrics at the end,
+    and the total energy's change over |gravity_energy(0)| (about M g H / 2)."""
+    specs = []
+    for name, scene in (("repulsive", HYDRO), ("generalised", HYDRO_ADAMI)):
+        sets = [f"particles.spacing={cfg['tank_dx']!r}", "output.csv_every=10"]
+        if name == "repulsive":  # (S-22) walls' spacing and cutoff follow dx (the scene's comments)
+            sets += [f"walls.spacing={cfg['tank_dx'] / 2!r}", f"walls.cutoff={cfg['tank_dx']!r}"]
+        specs.append((name, scene, dict(sets=sets, t_end=cfg["tank_t_end"])))
+    runs = runner.run_many("walls_tank", specs)
+    rows = []
+    for name, _, _ in specs:
+        r = runs[name]
+        row = dict(model=name, dx=cfg["tank_dx"], t=cfg["tank_t_end"], status=r.status, wall_s=r.wall,
+                   particles=r.summary["particles"], steps=r.summary["steps"])
+        if r.status == "completed":
+            td, dump = r.dump_at(cfg["tank_t_end"])
+            row.update(tank_metrics(dump, cfg["tank_dx"], name == "generalised"), dump_time=td)
+            d = r.diag
+            e, scale = d["total_energy"], abs(d["gravity_energy"][0]) or 1.0
+            row.update(energy_drift=float((e[-1] - e[0]) / scale))
+        rows.append(row)
+    write_csv(outdir / "walls_tank.csv", rows,
+              ["model", "dx", "t", "dump_time", "pressure_error", "pressure_bias", "pressure_max", "speed",
+               "lowest_row", "energy_drift", "particles", "steps", "status", "wall_s"])
+
+
+def poiseuille_exact(y, t, F, nu, L, terms=200):
+    """Morris, Fox & Zhu (1997) eq. 26: the transient of Poiseuille flow from rest, y from
+    the bottom wall."""
+    u = F / (2 * nu) * y * (L - y)
+    for n in range(terms):
+        k = 2 * n + 1
+        u = u - 4 * F * L ** 2 / (nu * math.pi ** 3 * k ** 3) * np.sin(k * math.pi * y / L) * \
+            math.exp(-k * k * math.pi ** 2 * nu * t / L ** 2)
+    return u
+
+
+def poiseuille(runner, cfg, outdir):
+    """poiseuille.toml (generalised no-slip walls, laminar viscosity, a body force along the
+    periodic x) at each resolution, dumps every pois_every: the largest |u - u_exact| over
+    u_max at each dump time (the transient, then the steady profile), the largest |v|, and
+    the final profile beside the exact one."""
+    specs = []
+    for n in cfg["pois_rows"]:
+        dx = 1.0 / n
+        # the dump cadence in steps: dt = min(0.25 h / c, 0.125 h^2 / nu) with h = 2 dx
+        h, c, nu = 2 * dx, 10.0, 0.25
+        dt = min(0.25 * h / c, 0.125 * h * h / nu)
+        specs.append((f"n{n}", POISEUILLE, dict(sets=[f"particles.spacing={dx!r}", "output.csv_every=1",
+                                                      f"domain.size=[{max(0.3, 6.5 * h)!r}, 1.0]"],
+                                                dump_every=max(1, round(cfg["pois_every"] / dt)))))
+    runs = runner.run_many("poiseuille", specs)
+    rows, profiles = [], []
+    for n in cfg["pois_rows"]:
+        r = runs[f"n{n}"]
+        sc = r.scene
+        F, nu, L = sc["fluid"]["gravity"][0], sc["fluid"]["viscosity"]["nu"], 1.0
+        umax = F * L * L / (8 * nu)
+        if r.status != "completed":
+            rows.append(dict(rows_between_walls=n, status=r.status))
+            continue
+        d = r.diag
+        step_time = dict(zip(d["step"].astype(int), d["time"]))
+        for step, path in sorted(r.dumps().items()):
+            t = step_time.get(step)
+            if t is None or t == 0:
+                continue
+            dump = load_dump(path)
+            err = np.abs(dump[:, 2] - poiseuille_exact(dump[:, 1], t, F, nu, L)) / umax
+            rows.append(dict(rows_between_walls=n, t=float(t), max_error=float(err.max()),
+                             mean_error=float(err.mean()), max_v=float(np.abs(dump[:, 3]).max() / umax),
+                             energy_drift=float((r.value_at("total_energy", t) - d["total_energy"][0]) /
+                                                max(r.value_at("kinetic_energy", t), 1e-300)),
+                             status=r.status, wall_s=r.wall))
+        t_last, dump = r.dump_at(float(d["time"][-1]))
+        order = np.argsort(dump[:, 1])
+        profiles += [dict(rows_between_walls=n, t=t_last, y=float(dump[k, 1]), u=float(dump[k, 2]),
+                          u_exact=float(poiseuille_exact(dump[k, 1], t_last, F, nu, L)))
+                     for k in order]
+    write_csv(outdir / "poiseuille.csv", rows,
+              ["rows_between_walls", "t", "max_error", "mean_error", "max_v", "energy_drift", "status", "wall_s"])
+    write_csv(outdir / "poiseuille_profile.csv", profiles, ["rows_between_walls", "t", "y", "u", "u_exact"])
+
+
+def ghia():
+    """Ghia et al. (1982) Tables I and II as {line: (coordinates, {re: values})}."""
+    from common import read_csv
+    out = {}
+    for r in read_csv(GHIA):
+        c, vals = out.setdefault(r["line"], ([], {100: [], 1000: []}))
+        c.append(float(r["coordinate"]))
+        vals[100].append(float(r["re100"]))
+        vals[1000].append(float(r["re1000"]))
+    return {k: (np.array(c), {re: np.array(v) for re, v in vals.items()}) for k, (c, vals) in out.items()}
+
+
+def shepard(dump, h, points, column):
+    """Shepard-normalised Wendland C2 interpolation of dump[:, column] at points (k x 2)."""
+    out = []
+    for px, py in points:
+        q = np.hypot(dump[:, 0] - px, dump[:, 1] - py) / h
+        w = np.where(q < 2, (1 - q / 2) ** 4 * (2 * q + 1), 0.0)
+        out.append(float(np.sum(w * dump[:, column]) / np.sum(w)))
+    return np.array(out)
+
+
+def cavity_lines(dumps, h):
+    """u along x = 0.5 and v along y = 0.5 at Ghia's points, averaged over `dumps`."""
+    g = ghia()
+    yu, xv = g["u"][0], g["v"][0]
+    u = np.mean([shepard(dp, h, [(0.5, y) for y in yu], 2) for dp in dumps], axis=0)
+    v = np.mean([shepard(dp, h, [(x, 0.5) for x in xv], 3) for dp in dumps], axis=0)
+    return u, v
+
+
+def cavity(runner, cfg, outdir):
+    """lid_driven_cavity.toml (Re = 100) at each resolution to cav_t_end: u along x = 0.5 and
+    v along y = 0.5 at the points of Ghia et al. (1982), Shepard-interpolated from the fluid
+    particles with the Wendland C2 kernel at h = dx (PySPH's cavity example interpolates at
+    its particles' h, also dx; the scene's h = 2 dx would smooth the lid's boundary layer,
+    which is 2 .. 3 dx thick at 50^2) and averaged over the dumps of the last time unit
+    (PySPH's example averages its last outputs likewise), and the RMS deviation from Ghia's
+    values over both lines."""
+    t_end = cfg["cav_t_end"]
+    specs = []
+    for n in cfg["cav_n"]:
+        dt = 0.25 * (2.0 / n) / 10.0
+        specs.append((f"n{n}", CAVITY, dict(sets=[spacing(n), "output.csv_every=10"], t_end=t_end,
+                                            dump_every=max(1, round(0.25 / dt)))))
+    runs = runner.run_many("cavity", specs)
+    write_cavity(outdir, [(f"sph2d n{n}", n, runs[f"n{n}"]) for n in cfg["cav_n"]], t_end)
+
+
+def write_cavity(outdir, cases, t_end, extra_rows=(), extra_lines=()):
+    g = ghia()
+    rows, lines = list(extra_rows), list(extra_lines)
+    for label, n, r in cases:
+        row = dict(code=label, n=n, re=100, t=t_end, status=r.status, wall_s=r.wall)
+        if r.status == "completed":
+            d = r.diag
+            step_time = dict(zip(d["step"].astype(int), d["time"]))
+            late = [load_dump(p) for s, p in sorted(r.dumps().items())
+                    if step_time.get(s, -1) >= t_end - 1.0 - 1e-9]
+            u, v = cavity_lines(late, 1.0 / n)
+            eu, ev = u - g["u"][1][100], v - g["v"][1][100]
+            row.update(rms_u=float(np.sqrt(np.mean(eu ** 2))), rms_v=float(np.sqrt(np.mean(ev ** 2))),
+                       rms=float(np.sqrt(np.mean(np.concatenate([eu, ev]) ** 2))), dumps_averaged=len(late))
+            lines += [dict(code=label, line="u", coordinate=float(c), value=float(x)) for c, x in zip(g["u"][0], u)]
+            lines += [dict(code=label, line="v", coordinate=float(c), value=float(x)) for c, x in zip(g["v"][0], v)]
+        rows.append(row)
+    write_csv(outdir / "cavity.csv", rows, ["code", "n", "re", "t", "rms_u", "rms_v", "rms", "dumps_averaged",
+                                           "status", "wall_s", "note"])
+    write_csv(outdir / "cavity_lines.csv", lines, ["code", "line", "coordinate", "value"])
+
+
+def pysph_cavity(runner, cfg, outdir, python):
+    """PySPH's own pysph.examples.cavity (Re = 100, its TVF scheme of Adami et al. 2013) at
+    cav_n = 50, to cav_t_end: its centre lines (its post-processing averages the last
+    outputs' interpolated velocities) at Ghia's points, and the RMS deviation; written
+    beside sph2d's in cavity.csv / cavity_lines.csv (cavity() must have run)."""
+    import subprocess
+    from common import display_command, read_csv
+    reason = pysph_status(python)
+    base_rows = read_csv(outdir / "cavity.csv") if (outdir / "cavity.csv").exists() else []
+    base_lines = read_csv(outdir / "cavity_lines.csv") if (outdir / "cavity_lines.csv").exists() else []
+    fields = ["code", "n", "re", "t", "rms_u", "rms_v", "rms", "dumps_averaged", "status", "wall_s", "note"]
+    if reason is not None:
+        write_csv(outdir / "cavity.csv", base_rows + [dict(code="pysph tvf", status="unavailable", note=reason)],
+                  fields)
+        return
+    n, t_end = 50, cfg["cav_t_end"]
+    out = runner.workdir / "pysph_cavity" / f"tvf_n{n}"
+    c = [python, "-m", "pysph.examples.cavity", "--nx", str(n), "--tf", repr(t_end), "-d", str(out), "-q"]
+    runner.commands.append(("pysph_cavity", display_command(c)))
+    import time
+    start = time.time()
+    p = subprocess.run(c, capture_output=True, text=True)
+    row = dict(code="pysph tvf", n=n, re=100, t=t_end, wall_s=time.time() - start)
+    lines = []
+    if p.returncode != 0:
+        row.update(status="failed", note=(p.stderr.strip().splitlines() or ["?"])[-1])
+    else:
+        res = np.load(out / "results.npz")
+        x = res["x"]
+        g = ghia()
+        u = np.interp(g["u"][0], x, res["u_c"])
+        v = np.interp(g["v"][0], x, res["v_c"])
+        eu, ev = u - g["u"][1][100], v - g["v"][1][100]
+        row.update(status="completed", rms_u=float(np.sqrt(np.mean(eu ** 2))), rms_v=float(np.sqrt(np.mean(ev ** 2))),
+                   rms=float(np.sqrt(np.mean(np.concatenate([eu, ev]) ** 2))),
+                   note="pysph.examples.cavity (tvf), its own centre-line average")
+        lines += [dict(code="pysph tvf", line="u", coordinate=float(cc), value=float(val)) for cc, val in zip(g["u"][0], u)]
+        lines += [dict(code="pysph tvf", line="v", coordinate=float(cc), value=float(val)) for cc, val in zip(g["v"][0], v)]
+    runner.log("  pysph_cavity: 1 run")
+    write_csv(outdir / "cavity.csv", base_rows + [row], fields)
+    write_csv(outdir / "cavity_lines.csv", base_lines + lines, ["code", "line", "coordinate", "value"])

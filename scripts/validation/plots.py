@@ -249,7 +249,54 @@ def work_precision():
         save(fig, fname)
 
 
-for f in (tg, tg_viscous, wave, convergence, conservation, stability, failures, work_precision):
+def walls():
+    """The lid-driven cavity's centre lines against Ghia et al. (1982), and the Poiseuille
+    profile against its exact steady solution."""
+    lines = rows("cavity_lines.csv")
+    prof = rows("poiseuille_profile.csv")
+    if not lines and not prof:
+        return
+    ghia = read_csv(Path(__file__).resolve().parents[2] / "docs" / "validation" / "ghia_1982.csv")
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
+    codes = []
+    for x in lines:
+        if x["code"] not in codes:
+            codes.append(x["code"])
+    for k, code in enumerate(codes):
+        for panel, line in ((0, "u"), (1, "v")):
+            xs = sorted([x for x in lines if x["code"] == code and x["line"] == line],
+                        key=lambda x: num(x["coordinate"]))
+            c, val = [num(x["coordinate"]) for x in xs], [num(x["value"]) for x in xs]
+            style = "s--" if code.startswith("pysph") else "-"
+            if panel == 0:
+                ax[0].plot(val, c, style, color=f"C{k}", ms=3, label=code)
+            else:
+                ax[1].plot(c, val, style, color=f"C{k}", ms=3, label=code)
+    gu = [x for x in ghia if x["line"] == "u"]
+    gv = [x for x in ghia if x["line"] == "v"]
+    ax[0].plot([num(x["re100"]) for x in gu], [num(x["coordinate"]) for x in gu], "ko", mfc="none",
+               label="Ghia et al. (1982)")
+    ax[1].plot([num(x["coordinate"]) for x in gv], [num(x["re100"]) for x in gv], "ko", mfc="none",
+               label="Ghia et al. (1982)")
+    ax[0].set_xlabel("u / U on x = 0.5"); ax[0].set_ylabel("y / L")
+    ax[0].set_title("Lid-driven cavity, Re = 100: u on the vertical centre line"); ax[0].legend(fontsize=8)
+    ax[1].set_xlabel("x / L"); ax[1].set_ylabel("v / U on y = 0.5")
+    ax[1].set_title("v on the horizontal centre line"); ax[1].legend(fontsize=8)
+    # u_max from the exact profile at the final time (steady: F L^2 / (8 nu))
+    umax = max((num(x["u_exact"]) for x in prof), default=1.0) or 1.0
+    for n in sorted({int(x["rows_between_walls"]) for x in prof}):
+        xs = [x for x in prof if int(x["rows_between_walls"]) == n]
+        ax[2].plot([num(x["u"]) / umax for x in xs], [num(x["y"]) for x in xs], ".", ms=4,
+                   label=f"sph2d, {n} rows, t = {num(xs[0]['t']):g}")
+    if prof:
+        y = np.linspace(0, 1, 101)
+        ax[2].plot(4 * y * (1 - y), y, "k-", lw=1, label="exact steady u = 4 u_max y (1 - y)")
+        ax[2].set_xlabel("u / u_max"); ax[2].set_ylabel("y / L")
+        ax[2].set_title(f"Poiseuille flow at t = {max(num(x['t']) for x in prof):g}"); ax[2].legend(fontsize=8)
+    save(fig, "walls.png")
+
+
+for f in (tg, tg_viscous, wave, convergence, conservation, stability, failures, work_precision, walls):
     try:
         f()
     except Exception as e:  # a chart that cannot be drawn must not hide the others

@@ -195,6 +195,74 @@ def main():
         w(f"![Viscous Taylor-Green]({rel}/tg_viscous.png)\n")
         commands("tg_viscous")
 
+    # ------------------------------------------------------------------ 1c. walls
+    tank, pois, cav = rows("walls_tank.csv"), rows("poiseuille.csv"), rows("cavity.csv")
+    if tank or pois or cav:
+        w("## 1c. Solid walls: hydrostatic tank, Poiseuille flow, lid-driven cavity\n")
+        w("The generalised walls of Adami, Hu & Adams (2012) (`walls.model = \"generalised\"`, docs/NUMERICS.md "
+          "\"Generalised walls\"): layers of wall particles beyond the box's edges whose pressure is extrapolated from "
+          "the fluid (with gravity) and whose velocity, at a no-slip wall, mirrors the fluid's about the wall's own "
+          "(issue 12).\n")
+    if tank:
+        w("Hydrostatic tank, each wall model (`hydrostatic.toml`: repulsive (S-22); `hydrostatic_adami.toml`: "
+          "generalised), instantaneous at t_end: pressure error = mean |p - rho0 g d| over the particles deeper than "
+          "0.2 H, over rho0 g H (d below the free surface: the highest particle for the repulsive walls, dx/2 above it "
+          "for the generalised ones, whose lattice cells are dx wide about the sites); largest = the largest "
+          "|p - rho0 g d| below the surface row; speed = the largest over sqrt(g H); lowest row = the lowest particle's "
+          "height over dx (the generalised walls' face is the box's edge, the first row starts dx/2 above it); energy "
+          "drift = total energy change over |gravity energy(0)|. Goals (issue 12, generalised walls): pressure within "
+          "0.5 % of rho0 g H, speeds below 0.2 % of sqrt(g H), no gap at the walls.\n")
+        w(table(["walls", "dx", "t", "pressure error", "bias", "largest", "speed / sqrt(gH)", "lowest row / dx",
+                 "energy drift", "particles", "status", "wall s"],
+                [[r["model"], f(r["dx"]), f(r["t"]), pct(r.get("pressure_error")), pct(r.get("pressure_bias")),
+                  pct(r.get("pressure_max")), pct(r.get("speed")), f(r.get("lowest_row")), f(r.get("energy_drift")),
+                  r["particles"], r["status"], f(r["wall_s"])] for r in tank]))
+        g = next((r for r in tank if r["model"] == "generalised" and r["status"] == "completed"), None)
+        if g:
+            mean_ok = num(g["pressure_error"]) <= 0.005
+            max_ok = num(g["pressure_max"]) <= 0.005
+            w(f"Generalised walls: mean pressure error {pct(g['pressure_error'])} "
+              f"({'**met**' if mean_ok else '**not met**'} as a mean), largest below the surface row "
+              f"{pct(g['pressure_max'])} ({'**met**' if max_ok else '**not met**'} everywhere); speeds "
+              f"{pct(g['speed'])} of sqrt(g H) ({'**met**' if num(g['speed']) < 0.002 else '**not met**'}).\n")
+        commands("walls_tank")
+    if pois:
+        w("Poiseuille flow (`poiseuille.toml`: a channel periodic along x between no-slip generalised walls, driven "
+          "from rest by a body force F along x, laminar viscosity; Morris, Fox & Zhu 1997): the largest |u - u_exact| "
+          "over u_max = F L^2 / (8 nu) against the series solution (Morris et al. eq. 26) at each dump, for each "
+          "resolution (rows of particles between the walls); the largest |v|; energy drift = (E(t) - E(0)) / KE(t), "
+          "the body force's and the walls' work counted. Goals (issue 12): steady profile within 1 % of u_max, the "
+          "transient within 2 %.\n")
+        ok = [r for r in pois if r.get("status") == "completed" and r.get("t")]
+        w(table(["rows", "t", "max error / u_max", "mean error / u_max", "max |v| / u_max", "energy drift"],
+                [[r["rows_between_walls"], f(r["t"]), pct(r["max_error"]), pct(r["mean_error"]), pct(r["max_v"]),
+                  f(r["energy_drift"])] for r in ok]))
+        for n in sorted({int(r["rows_between_walls"]) for r in ok}):
+            rs = sorted([r for r in ok if int(r["rows_between_walls"]) == n], key=lambda r: num(r["t"]))
+            steady, transient = rs[-1], max(num(r["max_error"]) for r in rs[:-1]) if len(rs) > 1 else float("nan")
+            w(f"{n} rows: steady (t = {f(steady['t'])}) {pct(steady['max_error'])} "
+              f"({'**met**' if num(steady['max_error']) <= 0.01 else '**not met**'}), transient at most "
+              f"{pct(transient)} ({'**met**' if transient <= 0.02 else '**not met**'}).\n")
+        commands("poiseuille")
+    if cav:
+        w("Lid-driven cavity at Re = 100 (`lid_driven_cavity.toml`: a unit square, the top wall sliding at U = 1, all "
+          "walls no-slip): u along x = 0.5 and v along y = 0.5 at the points of Ghia, Ghia & Shin (1982) Tables I and II "
+          "(transcribed with their source in [validation/ghia_1982.csv](validation/ghia_1982.csv)), Shepard-interpolated "
+          "from the fluid particles with the Wendland C2 kernel at h = dx and averaged over the dumps of the last unit "
+          "of time; RMS deviation over both lines' interior points, in units of U. Goal (issue 12): <= 0.01 U at "
+          "Re = 100. PySPH's own `pysph.examples.cavity` (its TVF scheme) at 50^2 to the same time, where it ran.\n")
+        w(table(["code", "particles", "t", "RMS u", "RMS v", "RMS both", "status", "wall s", "note"],
+                [[r["code"], f"{r['n']}^2" if r.get("n") else "-", f(r.get("t")), f(r.get("rms_u")), f(r.get("rms_v")),
+                  f(r.get("rms")), r["status"], f(r.get("wall_s")), r.get("note", "")] for r in cav]))
+        for r in cav:
+            if r["code"].startswith("sph2d") and r["status"] == "completed":
+                w(f"{r['code']}: RMS {f(r['rms'])} U: goal {'**met**' if num(r['rms']) <= 0.01 else '**not met**'}.\n")
+        w("Re = 1000 (goal <= 0.03 U) is not run: it needs a finer lattice and a longer settling time than this "
+          "command's budget.\n")
+        commands("cavity", "pysph_cavity")
+    if tank or pois or cav:
+        w(f"![Walls: cavity centre lines and Poiseuille profile]({rel}/walls.png)\n")
+
     # ------------------------------------------------------------------ 2. wave
     wv = rows("wave_period.csv")
     w("## 2. Standing sound wave\n")

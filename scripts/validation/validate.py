@@ -26,6 +26,7 @@ FULL = dict(
     stab_cfls=[0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0],
     fail_n=50, fail_t_end=1.0,
     wp_t_end=1.0, wp_grid={50: [0.05, 0.1, 0.2, 0.4], 100: [0.1, 0.2, 0.4]},
+    tank_dx=0.0025, tank_t_end=0.5, pois_rows=[20, 40, 80], pois_every=0.25, cav_n=[50, 100], cav_t_end=10.0,
 )
 QUICK = dict(
     tg_resolutions=[25, 50], tg_times=[0.5, 1.0], tg_hdx=[1.2, 1.3],
@@ -37,13 +38,15 @@ QUICK = dict(
     stab_n=25, stab_t_end=0.25, stab_threshold=0.05, stab_cfls=[0.1, 0.25, 0.5, 1.0, 2.0],
     fail_n=25, fail_t_end=0.5,
     wp_t_end=1.0, wp_grid={25: [0.1, 0.2, 0.4]},
+    tank_dx=0.005, tank_t_end=0.25, pois_rows=[20], pois_every=0.5, cav_n=[25], cav_t_end=3.0,
 )
 
 # The experiments none of whose runs may end early: they chart accurate, stable settings
 # (the stability map and the failure modes diverge by design, and so do explicit-Euler runs
 # of the conservation, time-step convergence and work-precision charts). A run here that did
 # not complete makes the whole validation fail (exit 1) after the report is written.
-MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "tg_viscous", "standing_wave", "probe"}
+MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "tg_viscous", "standing_wave", "probe",
+                 "walls_tank", "poiseuille", "cavity"}
 
 
 def unexpected_failures(runner):
@@ -79,6 +82,11 @@ def main():
         ("failures", lambda: ex.failures(runner, cfg, data)),
         ("work_precision", lambda: ex.work_precision(runner, cfg, data)),
         ("tg_methods", lambda: ex.tg_methods(runner, cfg, data)),
+        ("walls_tank", lambda: ex.walls_tank(runner, cfg, data)),
+        ("poiseuille", lambda: ex.poiseuille(runner, cfg, data)),
+        ("cavity", lambda: ex.cavity(runner, cfg, data)),
+        ("pysph_cavity", lambda: ex.pysph_cavity(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes"
+         else None),
         ("pysph_viscous", lambda: ex.pysph_viscous(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes"
          else write_csv(data / "pysph_viscous.csv", [dict(scheme="-", status="not run",
                                                           note="--quick (or --no-pysph): PySPH not run")],
