@@ -3,7 +3,7 @@
 // and the two pair sweeps alone in each instruction set's copy (pair_sweeps.hpp); and the
 // force pair sweep with continuity density for each kernel, with and without the density
 // diffusion, and with summation density for each viscous term (the new terms' cost per
-// particle-pass).
+// particle-pass); and the parts of an evaluation with generalised walls (the cavity).
 //   sph_bench --benchmark_out=sph_bench.csv --benchmark_out_format=csv
 // Counters: items_per_second (particle-steps, or particle-passes, per second) and particles
 // (the lattice's actual count). Peak memory is measured by bench/end_to_end.py, one process
@@ -225,6 +225,55 @@ void BM_ViscousPairs(benchmark::State& state, sph::sweeps::Viscosity viscosity) 
   report(state, n);
 }
 
+/// The parts of a force evaluation in the lid-driven cavity (lid_driven_cavity.toml:
+/// summation density, Wendland C2, laminar viscosity, generalised walls on all four sides)
+/// at about state.range(0) fluid particles: `part` 0 the density sweep (the walls' mass
+/// joins it), 1 the fluid's force sweep, 2 the walls' terms (extrapolation to the wall
+/// particles, then their pressure and viscous terms on the fluid: ForceEvaluator::
+/// external_sweep). items_per_second counts fluid particles per pass, so the three rows add
+/// up to an evaluation and the third is what the walls cost.
+void BM_GeneralisedWalls(benchmark::State& state, int part) {
+  const int threads = static_cast<int>(state.range(1));
+  const double spacing = 1.0 / std::round(std::sqrt(static_cast<double>(state.range(0))));
+  char set[64];
+  std::snprintf(set, sizeof set, "particles.spacing=%.17g", spacing);
+  sph::scene::Scene scene = sph::scene::load_scene(
+      std::string(SPH_SOURCE_DIR) + "/assets/scenes/lid_driven_cavity.toml", {set});
+  sph::Particles particles = sph::scene::make_particles(scene);
+  std::size_t fluid = 0;  // make_particles lays the fluid first, then the walls
+  while (fluid < particles.size() && particles.kind[fluid] == sph::ParticleKind::fluid)
+    ++fluid;
+  const sph::SimulationParams& p = scene.sim;
+  sph::ForceModel model{p.domain,
+                        sph::Kernel(p.kernel, p.smoothing_length),
+                        sph::EquationOfStateModel(p.fluid),
+                        p.fluid.viscosity,
+                        p.fluid.sound_speed,
+                        p.fluid.density,
+                        threads,
+                        p.walls,
+                        p.fluid.gravity_x,
+                        p.fluid.gravity_y,
+                        p.fluid.diffusion,
+                        p.fluid.rest_density};
+  sph::ForceEvaluator evaluator(model);
+  evaluator.set_walls(particles.x.data() + fluid, particles.y.data() + fluid,
+                      particles.mass.data() + fluid, particles.size() - fluid);
+  particles.resize(fluid);  // the evaluator holds the walls
+  sph::NeighborGrid grid(p.domain, 2.0 * p.smoothing_length);
+  grid.build(particles.x.data(), particles.y.data(), fluid);
+  particles.permute(grid.sorted());
+  grid.build(particles.x.data(), particles.y.data(), fluid);
+  evaluator.evaluate(particles, grid);
+  for (auto _ : state) {
+    if (part == 0) evaluator.density_sweep(particles, grid);
+    if (part == 1) benchmark::DoNotOptimize(evaluator.force_sweep(particles, grid));
+    if (part == 2) benchmark::DoNotOptimize(evaluator.external_sweep(particles, grid));
+    benchmark::ClobberMemory();
+  }
+  report(state, fluid);
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (const long n : {10000L, 40000L, 160000L, 640000L, 1000000L}) {
     for (const long threads : {1L, 2L})
@@ -262,6 +311,16 @@ BENCHMARK_CAPTURE(BM_ViscousPairs, artificial, sph::sweeps::Viscosity::artificia
     ->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ViscousPairs, laminar, sph::sweeps::Viscosity::laminar)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ViscousPairs, both, sph::sweeps::Viscosity::both)->Apply(pair_sizes);
+void wall_sizes(benchmark::internal::Benchmark* b) {
+  for (const long n : {10000L, 40000L}) {
+    for (const long threads : {1L, 2L})
+      b->Args({n, threads});
+  }
+  b->ArgNames({"particles", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK_CAPTURE(BM_GeneralisedWalls, density, 0)->Apply(wall_sizes);
+BENCHMARK_CAPTURE(BM_GeneralisedWalls, force, 1)->Apply(wall_sizes);
+BENCHMARK_CAPTURE(BM_GeneralisedWalls, walls, 2)->Apply(wall_sizes);
 
 }  // namespace
 

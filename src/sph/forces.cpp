@@ -61,6 +61,9 @@ struct ForceEvaluator::Walls {
   std::vector<double> x, y, mass;
   std::vector<double> vx, vy;
   std::vector<std::uint8_t> no_slip;
+  /// Per cell of the (fluid's and walls') grid: whether any wall particle lies in its
+  /// stencil. The cells away from the walls, most of them, skip the wall terms.
+  std::vector<std::uint8_t> near;
 };
 
 void ForceEvaluator::set_walls(const double* x, const double* y, const double* mass,
@@ -69,8 +72,8 @@ void ForceEvaluator::set_walls(const double* x, const double* y, const double* m
     walls_.reset();
     return;
   }
-  auto walls = std::make_shared<Walls>(
-      Walls{NeighborGrid(model_.domain, model_.kernel.support_radius()), {}, {}, {}, {}, {}, {}});
+  auto walls = std::make_shared<Walls>(Walls{
+      NeighborGrid(model_.domain, model_.kernel.support_radius()), {}, {}, {}, {}, {}, {}, {}});
   walls->grid.build(x, y, n);
   for (const std::uint32_t k : walls->grid.sorted()) {
     walls->x.push_back(x[k]);
@@ -84,6 +87,14 @@ void ForceEvaluator::set_walls(const double* x, const double* y, const double* m
     walls->vy.push_back(v[1]);
     const auto side = static_cast<std::size_t>(wall_side(model_.domain, x[k], y[k]));
     walls->no_slip.push_back(generalised && model_.walls.no_slip[side] ? 1 : 0);
+  }
+  const auto& start = walls->grid.cell_start();
+  walls->near.resize(static_cast<std::size_t>(walls->grid.cell_count()));
+  for (std::uint32_t c = 0; c < walls->near.size(); ++c) {
+    bool any = false;
+    for (const StencilSegment& seg : walls->grid.stencil(c))
+      any = any || start[seg.last_cell + 1] > start[seg.first_cell];
+    walls->near[c] = any ? 1 : 0;
   }
   walls_ = std::move(walls);
 }
@@ -180,6 +191,13 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   with_shape(model_.kernel.kind(), [&](auto shape) {
     for_each_cell(
         grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
+          if (walls_->near[cell] == 0) {  // no wall particle in reach
+            for (std::uint32_t i = k0; i < k1; ++i) {
+              density[i] = value_norm * (sum_mass * sum[i] + 0.0);
+              set_pressure(i);
+            }
+            return;
+          }
           const Stencil stencil = walls_->grid.stencil(cell);
           for (std::uint32_t i = k0; i < k1; ++i) {
             double wall_sum = 0.0;
@@ -393,6 +411,7 @@ double ForceEvaluator::generalised_wall_sweep(Particles& p, const NeighborGrid& 
   const bool continuity = model_.density_method == DensityMethod::continuity;
   const std::uint32_t* wall_start = walls.grid.cell_start().data();
   for_each_cell(grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
+    if (walls.near[cell] == 0) return;  // no wall particle in reach (heating stays 0)
     const Stencil stencil = walls.grid.stencil(cell);
     for (std::uint32_t i = k0; i < k1; ++i) {
       const double xi = p.x[i], yi = p.y[i], vxi = p.vx[i], vyi = p.vy[i];
