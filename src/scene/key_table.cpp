@@ -288,7 +288,7 @@ Key gravity_key() {
   Key key = base("fluid.gravity", KeyKind::pair, "length/time^2",
                  "body force per unit mass g, the \"+ g\" of the momentum equation");
   key.default_text = pair_text(0.0, 0.0);
-  key.rule = "finite; zero along a periodic axis";
+  key.rule = "finite (along a periodic axis: a driving force, its work in dissipated_energy)";
   key.fields = {"fluid.gravity_x", "fluid.gravity_y"};
   key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
     if (const auto gravity = reader.pair("fluid.gravity")) {
@@ -552,7 +552,7 @@ std::vector<Key> domain_and_fluid_keys() {
           "fluid.viscosity.nu", [](auto& s) -> auto& { return s.sim.fluid.viscosity.kinematic; },
           "fluid.viscosity.kinematic", "length^2/time",
           "kinematic viscosity nu of the laminar term (Morris, Fox & Zhu 1997), mu = rho nu; "
-          "0 = off; fluid-fluid pairs only (free slip at (S-22) walls)"),
+          "0 = off; also against no-slip generalised walls (free slip at (S-22) walls)"),
       core_number(
           "fluid.viscosity.nu_eta2",
           [](auto& s) -> auto& { return s.sim.fluid.viscosity.laminar_eta2; },
