@@ -74,7 +74,7 @@ TEST(GeneralisedWalls, ParticlesContinueTheLatticeBeyondTheWalledEdges) {
   const LatticeLayout lattice = lattice_layout(box, params);  // 10 x 5 sites
   WallLayout layout;
   layout.left = layout.right = layout.bottom = true;  // an open top
-  const auto points = generalised_wall_points(box, layout, lattice, 0.3);
+  const auto points = generalised_wall_points(box, layout, lattice, 3);
   // Bottom: 3 rows of 10 + 2 x 3 corner columns = 48; left and right: 3 columns of 5 each.
   EXPECT_EQ(points.size(), 3u * (10 + 6) + 2u * 3 * 5);
   for (const auto& [x, y] : points) {
@@ -86,10 +86,32 @@ TEST(GeneralisedWalls, ParticlesContinueTheLatticeBeyondTheWalledEdges) {
     EXPECT_NEAR(std::remainder(x - 0.05, 0.1), 0.0, 1e-12);
     EXPECT_NEAR(std::remainder(y - 0.05, 0.1), 0.0, 1e-12);
   }
-  // A thickness of 2.5 dx takes 3 layers; 3 dx exactly also 3.
-  EXPECT_EQ(generalised_wall_points(box, layout, lattice, 0.25).size(), points.size());
+  EXPECT_THROW(generalised_wall_points(box, layout, lattice, 0), std::invalid_argument);
   layout.segments.push_back({0.2, 0.1, 0.4, 0.1});
-  EXPECT_THROW(generalised_wall_points(box, layout, lattice, 0.3), std::invalid_argument);
+  EXPECT_THROW(generalised_wall_points(box, layout, lattice, 3), std::invalid_argument);
+}
+
+// Rows a little closer than columns (0.25 / 63 against 0.5 / 125): the layers count from the
+// smaller step, so that they cover the support along both axes, and the thickness from the
+// larger, so that every wall particle lies within it (the core refuses one beyond).
+TEST(GeneralisedWalls, LayersCoverTheSupportWhenTheStepsDiffer) {
+  const fs::path file = write_scene("steps", R"(
+[domain]
+size = [0.5, 0.25]
+periodic_x = false
+periodic_y = false
+[particles]
+spacing = 0.004
+[walls]
+model = "generalised"
+sides = ["left", "right", "bottom", "top"]
+)");
+  scene::Scene scene = scene::load_scene(file);
+  const double h = scene.sim.smoothing_length;
+  const double step_y = 0.25 / 63;
+  EXPECT_GE(scene.wall_layers * step_y, 2.0 * h);
+  const Particles particles = scene::make_particles(scene);
+  EXPECT_NO_THROW(Simulation(scene.sim, particles));
 }
 
 TEST(GeneralisedWalls, SideAndVelocityOfAWallParticle) {

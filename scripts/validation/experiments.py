@@ -721,6 +721,35 @@ def tank_metrics(dump, dx, generalised, H=0.1, g=9.81, rho0=1000.0):
                 lowest_row=float(y.min() / dx))
 
 
+def kernel_values(kind, q):
+    """W h^2 of the scene's kernel at q = r / h (2-D normalisations, docs/NUMERICS.md "Kernels")."""
+    if kind == "wendland_c2":
+        return np.where(q < 2, 7 / (4 * math.pi) * (1 - q / 2) ** 4 * (2 * q + 1), 0.0)
+    if kind == "wendland_c4":
+        return np.where(q < 2, 9 / (4 * math.pi) * (1 - q / 2) ** 6 * (35 / 12 * q * q + 3 * q + 1), 0.0)
+    w = np.where(q <= 1, 1 - 1.5 * q * q + 0.75 * q ** 3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+    return 10 / (7 * math.pi) * w
+
+
+def pressure_noise(dump, h, kind, mass):
+    """Particle-level pressure noise (issue 16): the RMS over particles of p_i minus the
+    kernel (Shepard) average of p around i, sum_j p_j W_ij / sum_j W_ij over the fluid
+    neighbours j (i included), taken over the particles whose kernel support is full of fluid
+    (sum_j m_j / rho_j W_ij >= 0.98: away from walls and free surfaces, where the average of
+    even a smooth field is one-sided). Returns (rms [pressure units], particles counted)."""
+    x, y, rho, p = dump[:, 0], dump[:, 1], dump[:, 4], dump[:, 5]
+    noise = []
+    for k in range(0, len(x), 512):
+        dx = x[k:k + 512, None] - x[None, :]
+        dy = y[k:k + 512, None] - y[None, :]
+        w = kernel_values(kind, np.hypot(dx, dy) / h) / (h * h)
+        full = (w * (mass / rho)[None, :]).sum(axis=1) >= 0.98
+        avg = (w * p[None, :]).sum(axis=1) / w.sum(axis=1)
+        noise.append((p[k:k + 512] - avg)[full])
+    noise = np.concatenate(noise)
+    return (float(np.sqrt(np.mean(noise ** 2))) if len(noise) else float("nan")), len(noise)
+
+
 def walls_tank(runner, cfg, outdir):
     """The hydrostatic tank with each wall model (hydrostatic.toml: repulsive (S-22);
     hydrostatic_adami.toml: generalised) at tank_dx to tank_t_end: tank_metrics at the end,
@@ -740,13 +769,45 @@ def walls_tank(runner, cfg, outdir):
         if r.status == "completed":
             td, dump = r.dump_at(cfg["tank_t_end"])
             row.update(tank_metrics(dump, cfg["tank_dx"], name == "generalised"), dump_time=td)
+            sc = r.scene
+            h = sc["particles"]["h_over_dx"] * cfg["tank_dx"]
+            mass = sc["fluid"]["rest_density"] * cfg["tank_dx"] ** 2  # the lattice mass, to 0.1 %
+            rms, counted = pressure_noise(dump, h, sc["particles"]["kernel"], mass)
+            row.update(noise=rms / (1000.0 * 9.81 * 0.1), noise_particles=counted)
             d = r.diag
             e, scale = d["total_energy"], abs(d["gravity_energy"][0]) or 1.0
             row.update(energy_drift=float((e[-1] - e[0]) / scale))
         rows.append(row)
     write_csv(outdir / "walls_tank.csv", rows,
               ["model", "dx", "t", "dump_time", "pressure_error", "pressure_bias", "pressure_max", "speed",
-               "lowest_row", "energy_drift", "particles", "steps", "status", "wall_s"])
+               "lowest_row", "noise", "noise_particles", "energy_drift", "particles", "steps", "status", "wall_s"])
+
+
+def dam_break_noise(runner, cfg, outdir):
+    """The dam break with each wall model (dam_break.toml, dam_break_adami.toml) before the
+    surge reaches the far wall (t = dam_t, T = t sqrt(2 g / a) = 2.8 against the impact near
+    3.3): the particle-level pressure noise (pressure_noise) over rho0 g H, H = 2a = 0.2 m the
+    column's height."""
+    t, dx = cfg["dam_t"], cfg["dam_dx"]
+    base = ["output.csv_every=10", f"particles.spacing={dx!r}"]
+    specs = [("repulsive", SCENES / "dam_break.toml",  # (S-22) spacing and cutoff follow dx
+              dict(sets=base + [f"walls.spacing={dx / 2!r}", f"walls.cutoff={dx!r}"], t_end=t)),
+             ("generalised", SCENES / "dam_break_adami.toml", dict(sets=base, t_end=t))]
+    runs = runner.run_many("dam_break_noise", specs)
+    rows = []
+    for name, _, _ in specs:
+        r = runs[name]
+        row = dict(model=name, t=t, dx=dx, status=r.status, wall_s=r.wall)
+        if r.status == "completed":
+            td, dump = r.dump_at(t)
+            sc = r.scene
+            mass = sc["fluid"]["rest_density"] * dx * dx  # the lattice mass, to 0.1 %
+            rms, counted = pressure_noise(dump, sc["particles"]["h_over_dx"] * dx, sc["particles"]["kernel"], mass)
+            row.update(dump_time=td, noise=rms / (1000.0 * 9.81 * 0.2), noise_particles=counted,
+                       fluid_particles=len(dump))
+        rows.append(row)
+    write_csv(outdir / "dam_break_noise.csv", rows,
+              ["model", "dx", "t", "dump_time", "noise", "noise_particles", "fluid_particles", "status", "wall_s"])
 
 
 def poiseuille_exact(y, t, F, nu, L, terms=200):

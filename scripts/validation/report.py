@@ -212,11 +212,14 @@ def main():
           "height over dx (the generalised walls' face is the box's edge, the first row starts dx/2 above it); energy "
           "drift = total energy change over |gravity energy(0)|. Goals (issue 12, generalised walls): pressure within "
           "0.5 % of rho0 g H, speeds below 0.2 % of sqrt(g H), no gap at the walls.\n")
+        w("Pressure noise (issue 16) = the RMS over particles of p_i minus the kernel (Shepard) average of p around "
+          "i, over the particles whose kernel support is full of fluid (away from walls and the surface), over "
+          "rho0 g H; goal below 2 %.\n")
         w(table(["walls", "dx", "t", "pressure error", "bias", "largest", "speed / sqrt(gH)", "lowest row / dx",
-                 "energy drift", "particles", "status", "wall s"],
+                 "pressure noise", "energy drift", "particles", "status", "wall s"],
                 [[r["model"], f(r["dx"]), f(r["t"]), pct(r.get("pressure_error")), pct(r.get("pressure_bias")),
-                  pct(r.get("pressure_max")), pct(r.get("speed")), f(r.get("lowest_row")), f(r.get("energy_drift")),
-                  r["particles"], r["status"], f(r["wall_s"])] for r in tank]))
+                  pct(r.get("pressure_max")), pct(r.get("speed")), f(r.get("lowest_row")), pct(r.get("noise")),
+                  f(r.get("energy_drift")), r["particles"], r["status"], f(r["wall_s"])] for r in tank]))
         g = next((r for r in tank if r["model"] == "generalised" and r["status"] == "completed"), None)
         if g:
             mean_ok = num(g["pressure_error"]) <= 0.005
@@ -226,6 +229,18 @@ def main():
               f"{pct(g['pressure_max'])} ({'**met**' if max_ok else '**not met**'} everywhere); speeds "
               f"{pct(g['speed'])} of sqrt(g H) ({'**met**' if num(g['speed']) < 0.002 else '**not met**'}).\n")
         commands("walls_tank")
+    dbn = rows("dam_break_noise.csv")
+    if dbn:
+        w("Dam break before the impact (`dam_break.toml` and `dam_break_adami.toml` at t = "
+          f"{f(dbn[0]['t'])} s, the surge not yet at the far wall): the same pressure noise over rho0 g H, H = 0.2 m "
+          "the column's height; goal (issue 16) below 2 %.\n")
+        w(table(["walls", "dx", "t", "pressure noise", "particles counted", "fluid particles", "status", "wall s"],
+                [[r["model"], f(r.get("dx")), f(r.get("dump_time")), pct(r.get("noise")), r.get("noise_particles", "-"),
+                  r.get("fluid_particles", "-"), r["status"], f(r["wall_s"])] for r in dbn]))
+        for r in dbn:
+            if r["status"] == "completed":
+                w(f"{r['model']} walls: {pct(r['noise'])}: goal {'**met**' if num(r['noise']) < 0.02 else '**not met**'}.\n")
+        commands("dam_break_noise")
     if pois:
         w("Poiseuille flow (`poiseuille.toml`: a channel periodic along x between no-slip generalised walls, driven "
           "from rest by a body force F along x, laminar viscosity; Morris, Fox & Zhu 1997): the largest |u - u_exact| "

@@ -27,6 +27,7 @@ FULL = dict(
     fail_n=50, fail_t_end=1.0,
     wp_t_end=1.0, wp_grid={50: [0.05, 0.1, 0.2, 0.4], 100: [0.1, 0.2, 0.4]},
     tank_dx=0.0025, tank_t_end=0.5, pois_rows=[20, 40, 80], pois_every=0.25, cav_n=[50, 100], cav_t_end=10.0,
+    dam_t=0.2, dam_dx=0.002,
 )
 QUICK = dict(
     tg_resolutions=[25, 50], tg_times=[0.5, 1.0], tg_hdx=[1.2, 1.3],
@@ -39,6 +40,7 @@ QUICK = dict(
     fail_n=25, fail_t_end=0.5,
     wp_t_end=1.0, wp_grid={25: [0.1, 0.2, 0.4]},
     tank_dx=0.005, tank_t_end=0.25, pois_rows=[20], pois_every=0.5, cav_n=[25], cav_t_end=3.0,
+    dam_t=0.2, dam_dx=0.004,
 )
 
 # The experiments none of whose runs may end early: they chart accurate, stable settings
@@ -46,7 +48,7 @@ QUICK = dict(
 # of the conservation, time-step convergence and work-precision charts). A run here that did
 # not complete makes the whole validation fail (exit 1) after the report is written.
 MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "tg_viscous", "standing_wave", "probe",
-                 "walls_tank", "poiseuille", "cavity"}
+                 "walls_tank", "dam_break_noise", "poiseuille", "cavity"}
 
 
 def unexpected_failures(runner):
@@ -83,6 +85,7 @@ def main():
         ("work_precision", lambda: ex.work_precision(runner, cfg, data)),
         ("tg_methods", lambda: ex.tg_methods(runner, cfg, data)),
         ("walls_tank", lambda: ex.walls_tank(runner, cfg, data)),
+        ("dam_break_noise", lambda: ex.dam_break_noise(runner, cfg, data)),
         ("poiseuille", lambda: ex.poiseuille(runner, cfg, data)),
         ("cavity", lambda: ex.cavity(runner, cfg, data)),
         ("pysph_cavity", lambda: ex.pysph_cavity(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes"

@@ -605,13 +605,23 @@ std::vector<Key> particle_keys() {
 Key layers_key() {
   Key key = base("walls.layers", KeyKind::integer, "-",
                  "generalised walls: layers of wall particles beyond each walled edge");
-  key.default_text = "ceil(2h / dx), the kernel support";
+  key.default_text = "ceil(2h / step), the kernel support";
   key.default_in_words = true;
-  key.rule = "1 .. 16, layers * dx >= 2h";
+  key.rule = "1 .. 16, layers * step >= 2h";
   key.fields = {"walls.thickness"};
   key.after_layout = true;
   key.read = [](const SceneReader& reader, Scene& scene, const Layout& layout) {
-    const double needed = std::ceil(2.0 * layout.h / layout.dx * (1.0 - 1e-9));
+    // The lattice's steps (the rows' may differ a little from the columns'): the layers
+    // must cover the support 2h along both axes, and reach at most `thickness`.
+    double step = layout.dx, reach = layout.dx;
+    try {
+      const LatticeLayout lattice = sph::lattice_layout(scene.sim.domain, scene.lattice);
+      step = std::min(lattice.step_x, lattice.step_y);
+      reach = std::max(lattice.step_x, lattice.step_y);
+    } catch (const std::invalid_argument&) {
+      // a bad spacing is reported at particles.spacing
+    }
+    const double needed = std::ceil(2.0 * layout.h / step * (1.0 - 1e-9));
     int layers = static_cast<int>(std::clamp(needed, 1.0, 16.0));
     if (reader.find("walls.layers") != nullptr) {
       layers = reader.small_integer("walls.layers", layers);
@@ -619,16 +629,15 @@ Key layers_key() {
         reader.fail("walls.layers", "must lie in 1 .. 16, got " + std::to_string(layers));
       }
       if (layers < needed) {
-        reader.fail(
-            "walls.layers",
-            std::to_string(layers) + " layers of dx = " + approx_text(layout.dx) +
-                " are too thin for the kernel: they reach " + approx_text(layers * layout.dx) +
-                " beyond the edge, less than its support 2h = " + approx_text(2.0 * layout.h) +
-                "; at least " + number_text(needed));
+        reader.fail("walls.layers",
+                    std::to_string(layers) + " layers of dx = " + approx_text(step) +
+                        " are too thin for the kernel: they reach " + approx_text(layers * step) +
+                        " beyond the edge, less than its support 2h = " +
+                        approx_text(2.0 * layout.h) + "; at least " + number_text(needed));
       }
     }
     scene.wall_layers = layers;
-    scene.sim.walls.thickness = layers * layout.dx;
+    scene.sim.walls.thickness = layers * reach;
   };
   key.write = [](const Scene& scene) { return std::to_string(scene.wall_layers); };
   return key;

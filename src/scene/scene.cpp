@@ -278,7 +278,7 @@ std::vector<WallPoint> scene_wall_points(const Scene& scene, const FillFunction&
   if (!has_any_side(scene.walls)) return {};
   return sph::generalised_wall_points(scene.sim.domain, scene.walls,
                                       sph::lattice_layout(scene.sim.domain, scene.lattice),
-                                      scene.sim.walls.thickness);
+                                      scene.wall_layers);
 }
 
 /// Walks the lattice once: the fill must select a site, and the fill and velocity must be

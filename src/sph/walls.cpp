@@ -125,8 +125,8 @@ std::vector<WallPoint> wall_points(const Domain& d, const WallLayout& layout,
 }
 
 std::vector<WallPoint> generalised_wall_points(const Domain& d, const WallLayout& layout,
-                                               const LatticeLayout& lattice, double thickness) {
-  if (!(thickness > 0.0)) throw std::invalid_argument("wall thickness must be positive");
+                                               const LatticeLayout& lattice, int layers) {
+  if (layers < 1) throw std::invalid_argument("generalised walls need at least one layer");
   if ((layout.left || layout.right) && d.periodic_x) {
     throw std::invalid_argument("a wall along x = 0 or x = width needs a closed x axis");
   }
@@ -137,11 +137,7 @@ std::vector<WallPoint> generalised_wall_points(const Domain& d, const WallLayout
     throw std::invalid_argument(
         "generalised walls lie along the box's edges only, not on segments");
   }
-  // Layers to reach the thickness (a relative margin, so that 3 dx covers 3 dx).
-  const auto layers = [&](double step) {
-    return static_cast<long>(std::ceil(thickness / step * (1.0 - 1e-9)));
-  };
-  const long lx = layers(lattice.step_x), ly = layers(lattice.step_y);
+  const long lx = layers, ly = layers;
   const long columns = lattice.columns, rows = lattice.rows;
   const long i0 = layout.left ? -lx : 0, i1 = columns + (layout.right ? lx : 0);
   const long j0 = layout.bottom ? -ly : 0, j1 = rows + (layout.top ? ly : 0);

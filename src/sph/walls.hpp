@@ -88,14 +88,14 @@ std::vector<WallPoint> wall_points(const Domain& domain, const WallLayout& layou
 
 /// The particles of generalised walls (WallModel::generalised): the sites of the fluid's
 /// square lattice `lattice` (at (i + 1/2) step along every axis, like the fluid's own sites
-/// with these walls) continued outside the box beyond each requested closed edge, as many
-/// layers as reach `thickness` (ceil(thickness / step)), corner blocks where both edges of a
-/// corner have walls. Each particle then stands for the same volume as a fluid one, and
-/// the fluid's outermost sites lie step / 2 from the wall's face, the box's edge.
-/// Deterministic order. Throws std::invalid_argument for a side on a periodic axis, a segment
-/// or a region (the generalised walls are the box's edges only), or a non-positive thickness.
+/// with these walls) continued outside the box beyond each requested closed edge, `layers`
+/// rows (or columns) deep, corner blocks where both edges of a corner have walls. Each particle
+/// then stands for the same volume as a fluid one, and the fluid's outermost sites lie step / 2
+/// from the wall's face, the box's edge. Deterministic order. Throws std::invalid_argument for a
+/// side on a periodic axis, a segment or a region (the generalised walls are the box's edges only),
+/// or fewer than one layer.
 std::vector<WallPoint> generalised_wall_points(const Domain& domain, const WallLayout& layout,
-                                               const LatticeLayout& lattice, double thickness);
+                                               const LatticeLayout& lattice, int layers);
 
 /// The edge a generalised wall particle at (x, y) lies beyond: bottom or top where y is
 /// outside [0, height] (so those walls span the corners, like a lid), else left or right;
