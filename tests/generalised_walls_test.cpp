@@ -329,6 +329,31 @@ t_end = 2.5
   std::printf("couette: max |u - U y / L| = %.4f U\n", worst);
 }
 
+// Water sloshing in the tank (hydrostatic_adami.toml at dx = 5 mm, u = 0.2 sin(pi x / W)
+// at t = 0, to t = 0.1 s): the walls' work and the artificial viscosity's heat are counted in
+// the dissipated energy, so the total energy's largest change is the time integration's
+// error: below 1e-3 KE0 at cfl 0.25 (measured 2.5e-4) and at least 4 times smaller at cfl
+// 0.125 (measured 21 times).
+TEST(GeneralisedWalls, EnergyBalanceIsTheIntegratorsError) {
+  auto drift = [](const std::string& cfl) {
+    SceneRun run =
+        start(scene_path("hydrostatic_adami"),
+              {"particles.spacing=0.005", "initial.u=\"0.2*sin(pi*x/0.2)\"", "time.cfl=" + cfl});
+    const Diagnostics d0 = run.sim->diagnostics();
+    double worst = 0.0;
+    while (run.sim->time() < 0.1 - 1e-12) {
+      EXPECT_EQ(run.sim->step(), StepStatus::ok) << run.sim->divergence_reason();
+      if (run.sim->step_count() % 5 != 0) continue;  // every 5th step: the test's cost
+      worst = std::max(worst, std::abs(run.sim->diagnostics().total_energy - d0.total_energy));
+    }
+    return worst / d0.kinetic_energy;
+  };
+  const double coarse = drift("0.25"), fine = drift("0.125");
+  EXPECT_LT(coarse, 1e-3);
+  EXPECT_LT(fine, coarse / 4.0);
+  std::printf("energy: max |E - E0| / KE0 = %.3g (cfl 0.25), %.3g (cfl 0.125)\n", coarse, fine);
+}
+
 // A free-slip wall has no viscous interaction: a uniform stream along a channel whose walls
 // are both free-slip keeps its speed (to 1e-6 relative), while no-slip walls brake it.
 TEST(GeneralisedWalls, FreeSlipWallsExertNoDrag) {
