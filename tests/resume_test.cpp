@@ -136,6 +136,12 @@ TEST(Resume, BitIdenticalWithWallsAndGravity) {
   expect_resume_bit_identical("dam_break", "", 60, "0.001");
 }
 
+// Generalised walls (their particles beyond the box's edges, a sliding lid, their pressure
+// and velocity extrapolated afresh at every evaluation): the same bit-identity.
+TEST(Resume, BitIdenticalWithGeneralisedWalls) {
+  expect_resume_bit_identical("lid_driven_cavity", " --set particles.spacing=0.04", 60, "0.05");
+}
+
 // Particle shifting carries nothing from step to step (the shift and its correction are
 // recomputed from the restored arrays), so a resumed shifted run is bit-identical too.
 TEST(Resume, BitIdenticalWithParticleShifting) {
