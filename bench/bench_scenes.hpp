@@ -3,6 +3,7 @@
 // the tests through the same scene files and the same loader.
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "scene/scene.hpp"
@@ -10,17 +11,29 @@
 
 namespace sph::bench {
 
+/// The shipped scene `file` (in assets/scenes) with the spacing set for about `particles`
+/// particles in its unit box.
+inline sph::scene::Scene resized_scene(const char* file, long particles, int threads) {
+  const double spacing = 1.0 / std::round(std::sqrt(static_cast<double>(particles)));
+  char set[64];
+  std::snprintf(set, sizeof set, "particles.spacing=%.17g", spacing);
+  sph::scene::Scene scene =
+      sph::scene::load_scene(std::string(SPH_SOURCE_DIR) + "/assets/scenes/" + file, {set});
+  scene.sim.threads = threads;
+  return scene;
+}
+
 /// The plain Taylor-Green scene (taylor_green_plain.toml, the assignment's method: summation
 /// density, isothermal EOS, no viscosity, leapfrog) with the spacing set for about `particles`
 /// particles in its unit box.
 inline sph::scene::Scene default_scene(long particles, int threads) {
-  const double spacing = 1.0 / std::round(std::sqrt(static_cast<double>(particles)));
-  char set[64];
-  std::snprintf(set, sizeof set, "particles.spacing=%.17g", spacing);
-  sph::scene::Scene scene = sph::scene::load_scene(
-      std::string(SPH_SOURCE_DIR) + "/assets/scenes/taylor_green_plain.toml", {set});
-  scene.sim.threads = threads;
-  return scene;
+  return resized_scene("taylor_green_plain.toml", particles, threads);
+}
+
+/// The shipped default scene (taylor_green.toml: the plain scene's vortex with particle
+/// shifting and the Wendland C2 kernel at h/dx = 2), resized likewise.
+inline sph::scene::Scene shifted_scene(long particles, int threads) {
+  return resized_scene("taylor_green.toml", particles, threads);
 }
 
 }  // namespace sph::bench

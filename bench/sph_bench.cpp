@@ -1,9 +1,10 @@
-// Google Benchmark of the SPH core's parts on the default scene (taylor_green.toml) at
-// several particle counts: neighbour grid build, density pass, force pass, one whole step;
-// and the two pair sweeps alone in each instruction set's copy (pair_sweeps.hpp); and the
-// force pair sweep with continuity density for each kernel, with and without the density
-// diffusion, and with summation density for each viscous term (the new terms' cost per
-// particle-pass).
+// Google Benchmark of the SPH core's parts on the plain Taylor-Green scene
+// (taylor_green_plain.toml) at several particle counts: neighbour grid build, density pass,
+// force pass, one whole step; and the two pair sweeps alone in each instruction set's copy
+// (pair_sweeps.hpp); and the force pair sweep with continuity density for each kernel, with
+// and without the density diffusion, and with summation density for each viscous term (the
+// new terms' cost per particle-pass); and on the shipped default scene (taylor_green.toml:
+// shifting, Wendland C2) the particle shift alone and one whole step.
 //   sph_bench --benchmark_out=sph_bench.csv --benchmark_out_format=csv
 // Counters: items_per_second (particle-steps, or particle-passes, per second) and particles
 // (the lattice's actual count). Peak memory is measured by bench/end_to_end.py, one process
@@ -15,6 +16,7 @@
 #include "sph/forces.hpp"
 #include "sph/neighbor_grid.hpp"
 #include "sph/pair_sweeps.hpp"
+#include "sph/shifting.hpp"
 
 namespace {
 
@@ -225,6 +227,46 @@ void BM_ViscousPairs(benchmark::State& state, sph::sweeps::Viscosity viscosity) 
   report(state, n);
 }
 
+/// ParticleShifter::apply alone (U, the pair loop, the shifts and the velocity correction)
+/// on the default scene's first state, sorted by cell. Each pass starts from the same
+/// positions and velocities: copying the four arrays back is inside the timed loop (four
+/// streaming copies, beside ~50 neighbours per particle).
+void BM_ShiftPass(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
+  sph::scene::Scene scene = sph::bench::shifted_scene(state.range(0), threads);
+  sph::Particles p = sph::scene::make_particles(scene);
+  const double h = scene.sim.smoothing_length;
+  sph::NeighborGrid grid(scene.sim.domain, 2.0 * h);
+  grid.build(p.x.data(), p.y.data(), p.size());
+  p.permute(grid.sorted());
+  grid.build(p.x.data(), p.y.data(), p.size());
+  const sph::Particles start = p;
+  sph::ParticleShifter shifter(scene.sim.shifting, h, scene.sim.fluid.rest_density, threads);
+  const double dt = scene.sim.time.cfl * h / scene.sim.fluid.sound_speed;  // (S-25)
+  for (auto _ : state) {
+    p.x = start.x;
+    p.y = start.y;
+    p.vx = start.vx;
+    p.vy = start.vy;
+    shifter.apply(p, p.size(), grid, dt);
+    benchmark::ClobberMemory();
+  }
+  report(state, p.size());
+}
+
+/// One whole step of the default scene (shift, grid, density, forces, integration).
+void BM_ShiftedStep(benchmark::State& state) {
+  sph::scene::Scene scene =
+      sph::bench::shifted_scene(state.range(0), static_cast<int>(state.range(1)));
+  sph::Simulation sim(scene.sim, sph::scene::make_particles(scene));
+  sim.step();  // the first step's full shuffle into cell order (BM_Step)
+  for (auto _ : state) {
+    sim.step();
+    benchmark::DoNotOptimize(sim.diagnostics());
+  }
+  report(state, sim.particles().size());
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (const long n : {10000L, 40000L, 160000L, 640000L, 1000000L}) {
     for (const long threads : {1L, 2L})
@@ -262,6 +304,16 @@ BENCHMARK_CAPTURE(BM_ViscousPairs, artificial, sph::sweeps::Viscosity::artificia
     ->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ViscousPairs, laminar, sph::sweeps::Viscosity::laminar)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ViscousPairs, both, sph::sweeps::Viscosity::both)->Apply(pair_sizes);
+
+void shift_sizes(benchmark::internal::Benchmark* b) {
+  for (const long n : {2500L, 40000L, 160000L}) {  // 2500: spacing 0.02, the scene as shipped
+    for (const long threads : {1L, 2L})
+      b->Args({n, threads});
+  }
+  b->ArgNames({"particles", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+BENCHMARK(BM_ShiftPass)->Apply(shift_sizes);
+BENCHMARK(BM_ShiftedStep)->Apply(shift_sizes);
 
 }  // namespace
 
