@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Checks the AVX2 copy of the pair sweeps (src/sph/pair_sweeps_avx2.cpp): its object file
-# may define no symbol with external linkage but its two entry points in sph::sweeps::avx2.
+# may define no symbol with external linkage but its three entry points in sph::sweeps::avx2.
 # A weak (inline or template) function compiled there for AVX2 could otherwise be the copy
 # the linker keeps for every caller, and crash a CPU without AVX2.
 # Usage: tests/check_isa_object.sh sweeps|empty OBJECT_FILE...
@@ -17,9 +17,9 @@ if [[ -n $foreign ]]; then
   exit 1
 fi
 entries=$(grep -c -e 'sph::sweeps::avx2::density_pairs(' -e 'sph::sweeps::avx2::force_pairs(' \
-  <<<"$defined" || true)
-if [[ $expect == sweeps && $entries != 2 ]]; then
-  echo "check_isa_object: expected the two entry points in $*, found $entries" >&2
+  -e 'sph::sweeps::avx2::shift_pairs(' <<<"$defined" || true)
+if [[ $expect == sweeps && $entries != 3 ]]; then
+  echo "check_isa_object: expected the three entry points in $*, found $entries" >&2
   exit 1
 fi
 if [[ $expect == empty && -n $defined ]]; then

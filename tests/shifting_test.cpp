@@ -202,6 +202,48 @@ TEST(Shifting, SameBitsOnOneAndTwoThreads) {
   }
 }
 
+// One shift (with the velocity correction, and a second velocity field as leapfrog's
+// v(n+1/2)) of the jittered vortex: every array bitwise equal on 1 and 2 threads and in
+// the pair sweep's baseline and AVX2 copies (pair_sweeps.hpp), ~460 particles.
+TEST(Shifting, SameBitsOnEveryThreadCountAndInstructionSet) {
+  struct Result {
+    Particles particles;
+    std::vector<double> extra_vx, extra_vy, shift_x;
+  };
+  auto shifted = [](int threads, sweeps::Isa isa) {
+    testing::State s = taylor_green_state(1.0 / 20.0, true);
+    NeighborGrid grid(s.params.domain, 2.0 * s.params.smoothing_length);
+    prepare(s, grid);
+    for (std::size_t i = 0; i < s.particles.size(); ++i)  // densities that vary
+      s.particles.density[i] *= 1.0 + 0.01 * std::sin(3.0 * static_cast<double>(i));
+    Result r{s.particles, s.particles.vx, s.particles.vy, {}};
+    ParticleShifter shifter(s.params.shifting, s.params.smoothing_length,
+                            s.params.fluid.rest_density, threads, isa);
+    const double dt = 0.25 * s.params.smoothing_length / s.params.fluid.sound_speed;
+    shifter.apply(r.particles, r.particles.size(), grid, dt, r.extra_vx.data(), r.extra_vy.data());
+    r.shift_x = shifter.shift_x();
+    return r;
+  };
+  const Result one = shifted(1, sweeps::Isa::baseline);
+  EXPECT_GT(*std::max_element(one.shift_x.begin(), one.shift_x.end()), 0.0);
+  std::vector<Result> others = {shifted(2, sweeps::Isa::baseline)};
+  if (sweeps::available(sweeps::Isa::avx2)) {
+    others.push_back(shifted(1, sweeps::Isa::avx2));
+    others.push_back(shifted(2, sweeps::Isa::avx2));
+  }
+  for (const Result& other : others) {
+    EXPECT_TRUE(same_bits(one.particles.x, other.particles.x));
+    EXPECT_TRUE(same_bits(one.particles.y, other.particles.y));
+    EXPECT_TRUE(same_bits(one.particles.vx, other.particles.vx));
+    EXPECT_TRUE(same_bits(one.particles.vy, other.particles.vy));
+    EXPECT_TRUE(same_bits(one.extra_vx, other.extra_vx));
+    EXPECT_TRUE(same_bits(one.extra_vy, other.extra_vy));
+    EXPECT_TRUE(same_bits(one.shift_x, other.shift_x));
+  }
+  // The second velocity field gets the same correction as the first.
+  EXPECT_TRUE(same_bits(one.particles.vx, one.extra_vx));
+}
+
 // Leapfrog keeps v(n+1/2) apart from the evaluation's velocity when a force reads the
 // velocity (artificial viscosity); the shift must correct both. With alpha = 1e-12 the
 // forces are those of the inviscid run to ~1e-12, so after 20 steps the two runs (one on

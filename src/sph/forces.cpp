@@ -433,6 +433,14 @@ void force_pairs(const ForcePairs& in, Isa isa) {
   baseline::force_pairs(in);
 }
 
+void shift_pairs(const ShiftPairs& in, Isa isa) {
+  require(isa);
+#ifdef SPH_AVX2_SWEEPS
+  if (isa == Isa::avx2) return avx2::shift_pairs(in);
+#endif
+  baseline::shift_pairs(in);
+}
+
 }  // namespace sweeps
 
 }  // namespace sph

@@ -1,9 +1,10 @@
 #pragma once
 /// \file pair_sweeps.hpp
-/// The two pair sweeps of a force evaluation (forces.hpp), compiled twice: for baseline
-/// x86-64 and for AVX2, chosen at run time by what the CPU has.
+/// The pair sweeps: the two of a force evaluation (forces.hpp) and particle shifting's
+/// (shifting.hpp), compiled twice: for baseline x86-64 and for AVX2, chosen at run time by
+/// what the CPU has.
 ///
-/// Both run the pair loops on blocks of four neighbours (two SSE2 registers, or one AVX2
+/// Both copies run the pair loops on blocks of four neighbours (two SSE2 registers, or one AVX2
 /// register) with the same operations on each lane in the same order, no fused
 /// multiply-add, and the four lanes summed as (l0 + l1) + (l2 + l3): the two give the same bits
 /// (tests/pair_sweeps_test.cpp), so a result does not depend on the CPU it ran on.
@@ -84,6 +85,40 @@ struct ForcePairs {
   const double* inverse_density = nullptr;  ///< 1 / rho (diffusion only): no division per pair
 };
 
+/// One particle's sums of the shift's pair loop (ParticleShifter, shifting.hpp), with
+/// V_j = m_j / rho_j and dx_i = sqrt(m_i / rho0), over its neighbours j != i:
+struct ShiftSums {
+  /// sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij [1/length] (Sun et al. 2017 eq. 7)
+  double gradient_x, gradient_y;
+  /// B = sum_j V_j (r_j - r_i) (x) grad_i W_ij [-] (Randles & Libersky 1996), as xx, xy, yx, yy
+  double moment_xx, moment_xy, moment_yx, moment_yy;
+  /// U = sum_j V_j (v_j - v_i) (x) grad_i W_ij [1/time], as xx, xy, yx, yy
+  double velocity_xx, velocity_xy, velocity_yx, velocity_yy;
+};
+
+/// The pair loop of particle shifting (ParticleShifter): writes ShiftSums for every
+/// particle of the grid. A gather over the full stencil: each particle sums its own
+/// neighbours (blocks of four, as the other sweeps) and writes only its own entry, so any
+/// thread count gives the same bits.
+struct ShiftPairs {
+  const NeighborGrid* grid;
+  int threads;  ///< >= 1
+  double smoothing_length;
+  double rest_density;            ///< rho0 of dx_i = sqrt(m_i / rho0) [mass/length^2]
+  double anti_clumping;           ///< R [-]
+  double anti_clumping_exponent;  ///< n [-]
+  const double* x;
+  const double* y;
+  const double* vx;
+  const double* vy;
+  const double* mass;
+  const double* volume;  ///< V = m / rho [length^2]
+  ShiftSums* sums;
+  /// B and U too (the Taylor velocity correction); else they are written as 0.
+  bool correct_velocity;
+  KernelKind kernel = KernelKind::cubic_spline;  ///< W and grad W of W = sigma/h^2 f(q)
+};
+
 /// The instruction sets the sweeps are compiled for.
 enum class Isa { baseline, avx2 };
 
@@ -96,15 +131,18 @@ const char* name(Isa isa);
 
 void density_pairs(const DensityPairs& in, Isa isa = best_isa());
 void force_pairs(const ForcePairs& in, Isa isa = best_isa());
+void shift_pairs(const ShiftPairs& in, Isa isa = best_isa());
 
 // One set per instruction set (pair_sweeps.inl); call them through the functions above.
 namespace baseline {
 void density_pairs(const DensityPairs& in);
 void force_pairs(const ForcePairs& in);
+void shift_pairs(const ShiftPairs& in);
 }  // namespace baseline
 namespace avx2 {
 void density_pairs(const DensityPairs& in);
 void force_pairs(const ForcePairs& in);
+void shift_pairs(const ShiftPairs& in);
 }  // namespace avx2
 
 }  // namespace sph::sweeps

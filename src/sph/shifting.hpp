@@ -21,25 +21,28 @@
 /// Randles & Libersky (1996). Citations in docs/NUMERICS.md "Particle shifting".
 ///
 /// The particles must be in the grid's cell order (Simulation sorts its arrays by cell at
-/// every evaluation; the shift runs after that sort). Each particle sums its own neighbours
-/// over the full stencil in cell order and writes only its own entries, so the result is
-/// the same for any thread count. Nothing is carried from step to step.
+/// every evaluation; the shift runs after that sort). The pair loop is a pair sweep
+/// (sweeps::shift_pairs, pair_sweeps.hpp: blocks of four neighbours, the same bits in the
+/// baseline and AVX2 copies): each particle sums its own neighbours over the full stencil
+/// in cell order and writes only its own entries, so the result is the same for any thread
+/// count. Nothing is carried from step to step.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "config.hpp"
-#include "kernel.hpp"
 #include "neighbor_grid.hpp"
+#include "pair_sweeps.hpp"
 #include "particles.hpp"
 
 namespace sph {
 
 class ParticleShifter {
  public:
+  /// `isa`: the pair sweep's copy (the same bits in each; tests choose one).
   ParticleShifter(const ShiftingParams& params, double smoothing_length, double rest_density,
-                  int threads);
+                  int threads, sweeps::Isa isa = sweeps::best_isa());
 
   /// Shifts the first `fluid` particles of `particles` (positions inside the box, `grid`
   /// built on them and the arrays sorted into its cell order, so that cell c holds the
@@ -57,16 +60,20 @@ class ParticleShifter {
   const std::vector<double>& shift_y() const { return shift_y_; }
 
  private:
-  /// Adds the computed shifts and velocity corrections to the first n particles (and the
-  /// corrections to extra_vx/vy where given).
-  void apply_shifts(Particles& particles, std::int64_t n, double* extra_vx, double* extra_vy) const;
+  /// From the pair sums: the shifts (into shift_x_, shift_y_) and the velocity corrections
+  /// of the first n particles, added to their positions and velocities (and the corrections
+  /// to extra_vx/vy where given).
+  void apply_shifts(Particles& particles, std::int64_t n, double diffusion, double* extra_vx,
+                    double* extra_vy);
 
   ShiftingParams params_;
-  CubicSpline kernel_;
+  double smoothing_length_;
   double rest_density_;
   int threads_;
+  sweeps::Isa isa_;
   std::vector<double> shift_x_, shift_y_;
-  std::vector<double> dvx_, dvy_;  ///< the velocity corrections (dr . grad) v
+  std::vector<double> volume_;           ///< V_j = m_j / rho_j, the pair loop's input
+  std::vector<sweeps::ShiftSums> sums_;  ///< the pair loop's sums, by particle
 };
 
 }  // namespace sph
