@@ -287,7 +287,8 @@ TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
       }
     }
   }
-  if (!avx2) GTEST_SKIP() << "no AVX2 copy in this build or on this CPU: baseline only";
+  if (!avx2)
+    std::printf("no AVX2 copy in this build or on this CPU: baseline on 1 and 2 threads only\n");
 }
 
 // The shift's sweep against the formulas written out (shifting.hpp) in plain doubles over

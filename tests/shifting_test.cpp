@@ -303,6 +303,18 @@ TEST(Shifting, RefusesContinuityDensityAndBadParameters) {
   EXPECT_THROW(Simulation(t.params, t.particles), std::invalid_argument);
 }
 
+// The pair loop writes one set of sums per particle of the grid: a grid that does not hold
+// exactly the `fluid` particles is refused rather than written past the shifter's arrays.
+TEST(Shifting, RefusesAGridOfOtherParticles) {
+  testing::State s = taylor_green_state(1.0 / 20.0, true);
+  NeighborGrid grid(s.params.domain, 2.0 * s.params.smoothing_length);
+  prepare(s, grid);
+  ParticleShifter shifter(s.params.shifting, s.params.smoothing_length, s.params.fluid.rest_density,
+                          1);
+  EXPECT_THROW(shifter.apply(s.particles, s.particles.size() - 1, grid, 1e-3),
+               std::invalid_argument);
+}
+
 /// (KE(t)/KE(0), L1 speed error against the exact steady field) of a vortex run to t.
 std::array<double, 2> taylor_green_metrics(testing::State s, double t_end) {
   s.params.time.t_end = t_end;

@@ -51,7 +51,8 @@ class ParticleShifter {
   /// to the second velocity field (extra_vx, extra_vy) of an integrator stage (leapfrog's
   /// v(n+1/2)). Densities are read as they are (the last evaluation's). Wall particles do
   /// not move and do not enter the sums. Positions may leave the box by up to max_shift h:
-  /// the caller wraps them.
+  /// the caller wraps them. Throws std::invalid_argument when the grid does not hold exactly
+  /// the `fluid` particles.
   void apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid, double dt,
              double* extra_vx = nullptr, double* extra_vy = nullptr);
 
