@@ -220,42 +220,50 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
 
 /// The shift's pair sums (sweeps::shift_pairs) of `in` with volumes m / rho, R = 0.2 and the
 /// anti-clumping exponent `exponent` (Sun et al.'s 4 by multiplication; a fraction by
-/// std::pow).
-std::vector<sweeps::ShiftSums> shift_sums(const Inputs& in, bool correct, int threads,
-                                          sweeps::Isa isa,
-                                          KernelKind kernel = KernelKind::cubic_spline,
-                                          double exponent = 4.0) {
+/// std::pow): the concentration gradient (x, y), B (xx, xy, yy), U (xx, xy, yx, yy).
+using ShiftResult = std::array<std::vector<double>, 9>;
+ShiftResult shift_sums(const Inputs& in, bool correct, int threads, sweeps::Isa isa,
+                       KernelKind kernel = KernelKind::cubic_spline, double exponent = 4.0) {
   const Particles& p = in.s.particles;
-  std::vector<double> volume(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i)
+  const double h = in.s.params.smoothing_length, rho0 = in.s.params.fluid.rest_density;
+  std::vector<double> volume(p.size()), inverse_reference(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
     volume[i] = p.mass[i] / p.density[i];
-  std::vector<sweeps::ShiftSums> sums(p.size());
-  sweeps::shift_pairs({.grid = &in.grid,
-                       .threads = threads,
-                       .smoothing_length = in.s.params.smoothing_length,
-                       .rest_density = in.s.params.fluid.rest_density,
-                       .anti_clumping = 0.2,
-                       .anti_clumping_exponent = exponent,
-                       .x = p.x.data(),
-                       .y = p.y.data(),
-                       .vx = p.vx.data(),
-                       .vy = p.vy.data(),
-                       .mass = p.mass.data(),
-                       .volume = volume.data(),
-                       .sums = sums.data(),
-                       .correct_velocity = correct,
-                       .kernel = kernel},
-                      isa);
+    inverse_reference[i] = with_shape(
+        kernel, [&](auto shape) { return 1.0 / shape.value(std::sqrt(p.mass[i] / rho0) / h); });
+  }
+  ShiftResult sums;
+  for (std::vector<double>& sum : sums)
+    sum.assign(p.size(), 0.0);
+  sweeps::shift_pairs(
+      {.grid = &in.grid,
+       .threads = threads,
+       .smoothing_length = h,
+       .anti_clumping = 0.2,
+       .anti_clumping_exponent = exponent,
+       .x = p.x.data(),
+       .y = p.y.data(),
+       .vx = p.vx.data(),
+       .vy = p.vy.data(),
+       .volume = volume.data(),
+       .inverse_reference = inverse_reference.data(),
+       .sums = {sums[0].data(), sums[1].data(), sums[2].data(), sums[3].data(), sums[4].data(),
+                sums[5].data(), sums[6].data(), sums[7].data(), sums[8].data()},
+       .correct_velocity = correct,
+       .kernel = kernel},
+      isa);
   return sums;
 }
 
-bool same_bits(const std::vector<sweeps::ShiftSums>& a, const std::vector<sweeps::ShiftSums>& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), a.size() * sizeof(sweeps::ShiftSums)) == 0;
+bool same_bits(const ShiftResult& a, const ShiftResult& b) {
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!same_bits(a[k], b[k])) return false;
+  }
+  return true;
 }
 
-// The shift's sweep, a gather (each particle writes only its own sums): the same bits on 1
-// and 2 threads, and in the AVX2 copy as in the baseline one, for every kernel, with and
+// The shift's sweep, each pair once in the row groups (as the force sweep): the same bits on
+// 1 and 2 threads, and in the AVX2 copy as in the baseline one, for every kernel, with and
 // without the velocity correction's sums, equal and unequal masses, and an anti-clumping
 // exponent by multiplication (4) and by std::pow (2.5).
 TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
@@ -270,18 +278,18 @@ TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
           SCOPED_TRACE(::testing::Message()
                        << "equal masses " << equal << ", kernel " << static_cast<int>(kernel)
                        << ", correct " << correct << ", exponent " << exponent);
-          const auto one = shift_sums(in, correct, 1, Isa::baseline, kernel, exponent);
+          const ShiftResult one = shift_sums(in, correct, 1, Isa::baseline, kernel, exponent);
           EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, Isa::baseline, kernel, exponent)));
           if (avx2) {
             EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 1, Isa::avx2, kernel, exponent)));
             EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, Isa::avx2, kernel, exponent)));
           }
-          EXPECT_NE(one[0].gradient_x, 0.0);  // the sweep ran (a jittered lattice)
+          EXPECT_NE(one[0][0], 0.0);  // the sweep ran (a jittered lattice)
           if (correct) {
-            EXPECT_GT(one[0].moment_xx, 0.5);  // B ~ I on a (jittered) lattice
+            EXPECT_GT(one[2][0], 0.5);  // B_xx: B ~ I on a (jittered) lattice
           } else {
-            EXPECT_EQ(one[0].moment_xx, 0.0);
-            EXPECT_EQ(one[0].velocity_xx, 0.0);
+            EXPECT_EQ(one[2][0], 0.0);  // B and U untouched
+            EXPECT_EQ(one[5][0], 0.0);
           }
         }
       }
@@ -292,8 +300,9 @@ TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
 }
 
 // The shift's sweep against the formulas written out (shifting.hpp) in plain doubles over
-// every pair of particles, each with its minimum image, in the order of j: the blocks of
-// four, the grid's stencil and the lanes' summation change only the rounding. Tolerance
+// every pair of particles, each with its minimum image, in the order of j, from i's side:
+// the blocks of four, the forward stencil (j's terms from i's pair loop) and the lanes'
+// summation change only the rounding. Tolerance
 // 1e-12 of each sum's scale (the sum of the terms' magnitudes); ~50 terms per particle.
 TEST(PairSweeps, ShiftSumsEqualTheFormulasOverAllPairs) {
   const Inputs in(false);
@@ -304,7 +313,7 @@ TEST(PairSweeps, ShiftSumsEqualTheFormulasOverAllPairs) {
   const auto sums = shift_sums(in, true, 1, sweeps::best_isa());
   double worst = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    std::array<double, 10> sum{}, scale{};
+    std::array<double, 9> sum{}, scale{};
     const double inv_w_ref = 1.0 / kernel.value(std::sqrt(p.mass[i] / rho0));
     for (std::size_t j = 0; j < p.size(); ++j) {
       if (j == i) continue;
@@ -316,19 +325,19 @@ TEST(PairSweeps, ShiftSumsEqualTheFormulasOverAllPairs) {
       const double gwx = kernel.gradient_factor(r) * dx, gwy = kernel.gradient_factor(r) * dy;
       const double weight = volume * (1.0 + 0.2 * std::pow(kernel.value(r) * inv_w_ref, 4.0));
       const double dvx = p.vx[j] - p.vx[i], dvy = p.vy[j] - p.vy[i];
-      const std::array<double, 10> terms = {
-          weight * gwx,       weight * gwy,       -volume * dx * gwx, -volume * dx * gwy,
-          -volume * dy * gwx, -volume * dy * gwy, volume * dvx * gwx, volume * dvx * gwy,
-          volume * dvy * gwx, volume * dvy * gwy};
+      // B_yx = -V dy gwx is B_xy's -V dx gwy (the sweep keeps one of the two).
+      const std::array<double, 9> terms = {
+          weight * gwx,       weight * gwy,       -volume * dx * gwx,
+          -volume * dx * gwy, -volume * dy * gwy, volume * dvx * gwx,
+          volume * dvx * gwy, volume * dvy * gwx, volume * dvy * gwy};
       for (std::size_t k = 0; k < terms.size(); ++k) {
         sum[k] += terms[k];
         scale[k] += std::abs(terms[k]);
       }
     }
-    const sweeps::ShiftSums& s = sums[i];
-    const std::array<double, 10> swept = {s.gradient_x,  s.gradient_y, s.moment_xx,   s.moment_xy,
-                                          s.moment_yx,   s.moment_yy,  s.velocity_xx, s.velocity_xy,
-                                          s.velocity_yx, s.velocity_yy};
+    std::array<double, 9> swept;
+    for (std::size_t k = 0; k < swept.size(); ++k)
+      swept[k] = sums[k][i];
     for (std::size_t k = 0; k < swept.size(); ++k) {
       ASSERT_GT(scale[k], 0.0);
       worst = std::max(worst, std::abs(swept[k] - sum[k]) / scale[k]);

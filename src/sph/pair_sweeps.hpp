@@ -85,36 +85,48 @@ struct ForcePairs {
   const double* inverse_density = nullptr;  ///< 1 / rho (diffusion only): no division per pair
 };
 
-/// One particle's sums of the shift's pair loop (ParticleShifter, shifting.hpp), with
-/// V_j = m_j / rho_j and dx_i = sqrt(m_i / rho0), over its neighbours j != i:
+/// The sums of the shift's pair loop (ParticleShifter, shifting.hpp), one array each
+/// [particles], with V_j = m_j / rho_j and dx_i = sqrt(m_i / rho0), over the neighbours
+/// j != i of each particle i:
 struct ShiftSums {
   /// sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij [1/length] (Sun et al. 2017 eq. 7)
-  double gradient_x, gradient_y;
-  /// B = sum_j V_j (r_j - r_i) (x) grad_i W_ij [-] (Randles & Libersky 1996), as xx, xy, yx, yy
-  double moment_xx, moment_xy, moment_yx, moment_yy;
-  /// U = sum_j V_j (v_j - v_i) (x) grad_i W_ij [1/time], as xx, xy, yx, yy
-  double velocity_xx, velocity_xy, velocity_yx, velocity_yy;
+  double* gradient_x;
+  double* gradient_y;
+  /// B = sum_j V_j (r_j - r_i) (x) grad_i W_ij [-] (Randles & Libersky 1996): symmetric
+  /// (grad_i W_ij is parallel to r_i - r_j), so B_yx is B_xy
+  double* moment_xx;
+  double* moment_xy;
+  double* moment_yy;
+  /// U = sum_j V_j (v_j - v_i) (x) grad_i W_ij [1/time]
+  double* velocity_xx;
+  double* velocity_xy;
+  double* velocity_yx;
+  double* velocity_yy;
 };
 
-/// The pair loop of particle shifting (ParticleShifter): writes ShiftSums for every
-/// particle of the grid. A gather over the full stencil: each particle sums its own
-/// neighbours (blocks of four, as the other sweeps) and writes only its own entry, so any
-/// thread count gives the same bits.
+/// The pair loop of particle shifting (ParticleShifter): adds the ShiftSums of every
+/// particle of the grid to its arrays (zero on entry), each pair once (the forward
+/// stencil, as the force sweep), grad_j W_ji = -grad_i W_ij:
+///   i gains V_j [1 + R (W_ij / W(dx_i))^n] g,  j gains -V_i [1 + R (W_ij / W(dx_j))^n] g,
+///   both -V (r_i - r_j) (x) g in B and V (v_j - v_i) (x) g in U (V the other's volume),
+/// with g = grad_i W_ij.
 struct ShiftPairs {
   const NeighborGrid* grid;
   int threads;  ///< >= 1
   double smoothing_length;
-  double rest_density;            ///< rho0 of dx_i = sqrt(m_i / rho0) [mass/length^2]
   double anti_clumping;           ///< R [-]
   double anti_clumping_exponent;  ///< n [-]
   const double* x;
   const double* y;
   const double* vx;
   const double* vy;
-  const double* mass;
   const double* volume;  ///< V = m / rho [length^2]
-  ShiftSums* sums;
-  /// B and U too (the Taylor velocity correction); else they are written as 0.
+  /// 1 / f(dx_i / h) [-], f the kernel's shape (W = sigma/h^2 f): W_ij / W(dx_i) =
+  /// f(q_ij) / f(dx_i / h)
+  const double* inverse_reference;
+  ShiftSums sums;
+  /// B and U too (the Taylor velocity correction); else their arrays are not touched (they
+  /// may be null).
   bool correct_velocity;
   KernelKind kernel = KernelKind::cubic_spline;  ///< W and grad W of W = sigma/h^2 f(q)
 };

@@ -6,7 +6,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <type_traits>
 // GCC 12's AVX-512 intrinsics (reached through std::experimental::simd with -march=native)
 // trip a false -Wmaybe-uninitialized inside the compiler's own header.
@@ -16,7 +15,6 @@
 #pragma GCC diagnostic pop
 
 #include "pair_sweeps.hpp"
-#include "parallel.hpp"
 #include "spline_pieces.hpp"
 
 #ifndef SPH_SWEEP_ISA
@@ -61,36 +59,6 @@ void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& bo
           local(cell, stencil);
         }
       }
-    }
-  }
-}
-
-/// Runs body(cell, stencil of cell) for every cell, for a gather over the full stencil
-/// (NeighborGrid::stencil), whose body writes only the entries of the particles in its
-/// cell: chunks of cells shared out dynamically over threads (parallel.hpp's kCellChunk),
-/// so no schedule changes a bit. Within a chunk the stencil is advanced by one cell along a
-/// row where it can be (NeighborGrid::stencil_advances), and each thread calls its own copy
-/// of `body` (for_each_cell_forward).
-template <class Body>
-void for_each_cell_gather(const NeighborGrid& grid, int threads, const Body& body) {
-  const int cells_x = grid.cells_x();
-  const std::int64_t cells = grid.cell_count();
-#pragma omp parallel num_threads(threads)
-  {
-    Body local = body;
-    Stencil stencil;
-    std::int64_t previous = -2;  // the cell `stencil` is of
-#pragma omp for schedule(dynamic, kCellChunk)
-    for (std::int64_t c = 0; c < cells; ++c) {
-      const auto cell = static_cast<std::uint32_t>(c);
-      const int cx = static_cast<int>(c % cells_x);
-      if (c == previous + 1 && cx > 0 && grid.stencil_advances(cx)) {
-        stencil.advance();
-      } else {
-        stencil = grid.stencil(cell);
-      }
-      previous = c;
-      local(cell, stencil);
     }
   }
 }
@@ -436,19 +404,21 @@ template <class T>
 /// and one for the scalar rest.
 template <class T>
 struct ShiftLanes {
-  T gx = T(0.0), gy = T(0.0);                                // sum V [1 + R (W/W_ref)^n] grad W
-  T bxx = T(0.0), bxy = T(0.0), byx = T(0.0), byy = T(0.0);  // sum V (r_j - r_i) (x) grad W
-  T uxx = T(0.0), uxy = T(0.0), uyx = T(0.0), uyy = T(0.0);  // sum V (v_j - v_i) (x) grad W
+  T gx = T(0.0), gy = T(0.0);                  // V [1 + R (W/W_ref)^n] grad W
+  T bxx = T(0.0), bxy = T(0.0), byy = T(0.0);  // -V (r_i - r_j) (x) grad W (symmetric)
+  T uxx = T(0.0), uxy = T(0.0), uyx = T(0.0), uyy = T(0.0);  // V (v_j - v_i) (x) grad W
 };
 
-/// Particle shifting's pair loop (ShiftPairs; the method in shifting.hpp), a gather: for
-/// each particle i, over its neighbours j in the full stencil, with g = grad_i W_ij =
-/// F (r_i - r_j) and V_j = m_j / rho_j,
-///   sum_j V_j [1 + R (W_ij / W(dx_i))^n] g      (Sun et al. 2017 eq. 7),
-///   B_i = sum_j V_j (r_j - r_i) (x) g,  U_i = sum_j V_j (v_j - v_i) (x) g
-///                                                (Lind et al. 2012, Randles & Libersky 1996).
-/// W_ij / W(dx_i) = f(q_ij) / f(dx_i / h): sigma / h^2 cancels. The term j = i is not
-/// skipped: r_i - r_i = 0 and F(0) is finite, so it adds exactly zero to every sum.
+/// Particle shifting's pair loop (ShiftPairs; the method in shifting.hpp), each pair once:
+/// for i < j in the forward stencil, with g = grad_i W_ij = F (r_i - r_j), d = r_i - r_j,
+/// V = m / rho and grad_j W_ji = -g,
+///   c_i += V_j [1 + R (f_ij / f_ref,i)^n] g,  c_j -= V_i [1 + R (f_ij / f_ref,j)^n] g
+///                                             (Sun et al. 2017 eq. 7),
+///   B_i -= V_j d (x) g,  B_j -= V_i d (x) g   ((r_j - r_i) (x) g and (r_i - r_j) (x) -g),
+///   U_i += V_j (v_j - v_i) (x) g,  U_j += V_i (v_j - v_i) (x) g
+///                                             (Lind et al. 2012, Randles & Libersky 1996),
+/// where W_ij / W(dx) = f(q_ij) / f(dx / h) (sigma / h^2 cancels). B is symmetric
+/// (d (x) g = F d (x) d): its xy stands for yx too.
 template <class Shape, bool kCorrect>
 void shift_impl(const ShiftPairs& in) {
   const double h = in.smoothing_length;
@@ -456,69 +426,88 @@ void shift_impl(const ShiftPairs& in) {
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
   const double gradient_norm = Shape::kSigma / (h * h * h);
   const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // for_each_block()
-  const double rest_density = in.rest_density;
   const double anti_clumping = in.anti_clumping, exponent = in.anti_clumping_exponent;
   // (The range test comes first: a huge exponent must not be converted to int.)
   const bool by_multiplication =
       exponent >= 1.0 && exponent <= 8.0 && exponent == std::floor(exponent);
   const int whole = by_multiplication ? static_cast<int>(exponent) : 0;
-  const double *x = in.x, *y = in.y, *vx = in.vx, *vy = in.vy, *mass = in.mass;
-  const double* volumes = in.volume;
-  ShiftSums* __restrict sums = in.sums;
+  const double *x = in.x, *y = in.y, *vx = in.vx, *vy = in.vy;
+  const double *volumes = in.volume, *inverse_reference = in.inverse_reference;
+  double* __restrict gradient_x = in.sums.gradient_x;
+  double* __restrict gradient_y = in.sums.gradient_y;
+  double* __restrict moment_xx = in.sums.moment_xx;
+  double* __restrict moment_xy = in.sums.moment_xy;
+  double* __restrict moment_yy = in.sums.moment_yy;
+  double* __restrict velocity_xx = in.sums.velocity_xx;
+  double* __restrict velocity_xy = in.sums.velocity_xy;
+  double* __restrict velocity_yx = in.sums.velocity_yx;
+  double* __restrict velocity_yy = in.sums.velocity_yy;
   const std::uint32_t* start = in.grid->cell_start().data();
-  for_each_cell_gather(
+  for_each_cell_forward(
       *in.grid,
       in.threads, [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
         for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
-          const double xi = x[i], yi = y[i];
+          const double xi = x[i], yi = y[i], volume_i = volumes[i];
+          const double inverse_reference_i = inverse_reference[i];
           [[maybe_unused]] const double vxi = kCorrect ? vx[i] : 0.0;
           [[maybe_unused]] const double vyi = kCorrect ? vy[i] : 0.0;
-          // 1 / f(q) at dx_i = sqrt(m_i / rho0): the particle's own spacing.
-          const double inv_reference =
-              1.0 / Shape::value(std::sqrt(mass[i] / rest_density) * inv_h);
           std::array<ShiftLanes<Vector>, kParts> vector_sums{};
           ShiftLanes<double> scalar_sums;
-          for (const StencilSegment& s : stencil) {
-            for_each_block(start[s.first_cell], start[s.last_cell + 1], x, y, xi, yi, s.shift_x,
-                           s.shift_y, skip_r2,
-                           [&](std::uint32_t j, auto part, auto dx, auto dy, auto r2) {
-                             using T = decltype(r2);
-                             auto& lanes = part_of(part, vector_sums, scalar_sums);
-                             const T r = sqrt_of(r2);
-                             const T q = r * inv_h;
-                             const T f = Shape::gradient_factor(r, q, gradient_norm, inv_h);
-                             const T gwx = f * dx, gwy = f * dy;  // dx = r_i - r_j
-                             const T ratio = Shape::value(q) * inv_reference;
-                             const T volume = load<T>(volumes + j);
-                             const T weight =
-                                 volume * (1.0 + anti_clumping * power_of(ratio, whole, exponent));
-                             lanes.gx += weight * gwx;
-                             lanes.gy += weight * gwy;
-                             if constexpr (kCorrect) {
-                               lanes.bxx -= volume * dx * gwx;
-                               lanes.bxy -= volume * dx * gwy;
-                               lanes.byx -= volume * dy * gwx;
-                               lanes.byy -= volume * dy * gwy;
-                               const T dvx = load<T>(vx + j) - vxi, dvy = load<T>(vy + j) - vyi;
-                               lanes.uxx += volume * dvx * gwx;
-                               lanes.uxy += volume * dvx * gwy;
-                               lanes.uyx += volume * dvy * gwx;
-                               lanes.uyy += volume * dvy * gwy;
-                             }
-                           });
-          }
+          for_each_forward_segment(
+              stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
+                for_each_block(
+                    j0, j1, x, y, xi, yi, sx, sy, skip_r2,
+                    [&](std::uint32_t j, auto part, auto dx, auto dy, auto r2) {
+                      using T = decltype(r2);
+                      auto& lanes = part_of(part, vector_sums, scalar_sums);
+                      const T r = sqrt_of(r2);
+                      const T q = r * inv_h;
+                      const T f = Shape::gradient_factor(r, q, gradient_norm, inv_h);
+                      const T gwx = f * dx, gwy = f * dy;  // (dx, dy) = r_i - r_j
+                      const T w = Shape::value(q);
+                      const T volume_j = load<T>(volumes + j);
+                      const T weight_i =
+                          volume_j * (1.0 + anti_clumping *
+                                                power_of(w * inverse_reference_i, whole, exponent));
+                      const T weight_j =
+                          volume_i *
+                          (1.0 + anti_clumping *
+                                     power_of(w * load<T>(inverse_reference + j), whole, exponent));
+                      lanes.gx += weight_i * gwx;
+                      lanes.gy += weight_i * gwy;
+                      store(gradient_x + j, load<T>(gradient_x + j) - weight_j * gwx);
+                      store(gradient_y + j, load<T>(gradient_y + j) - weight_j * gwy);
+                      if constexpr (kCorrect) {
+                        lanes.bxx -= volume_j * dx * gwx;
+                        lanes.bxy -= volume_j * dx * gwy;
+                        lanes.byy -= volume_j * dy * gwy;
+                        store(moment_xx + j, load<T>(moment_xx + j) - volume_i * dx * gwx);
+                        store(moment_xy + j, load<T>(moment_xy + j) - volume_i * dx * gwy);
+                        store(moment_yy + j, load<T>(moment_yy + j) - volume_i * dy * gwy);
+                        const T dvx = load<T>(vx + j) - vxi, dvy = load<T>(vy + j) - vyi;
+                        lanes.uxx += volume_j * dvx * gwx;
+                        lanes.uxy += volume_j * dvx * gwy;
+                        lanes.uyx += volume_j * dvy * gwx;
+                        lanes.uyy += volume_j * dvy * gwy;
+                        store(velocity_xx + j, load<T>(velocity_xx + j) + volume_i * dvx * gwx);
+                        store(velocity_xy + j, load<T>(velocity_xy + j) + volume_i * dvx * gwy);
+                        store(velocity_yx + j, load<T>(velocity_yx + j) + volume_i * dvy * gwx);
+                        store(velocity_yy + j, load<T>(velocity_yy + j) + volume_i * dvy * gwy);
+                      }
+                    });
+              });
           using Lanes = ShiftLanes<Vector>;
-          ShiftSums& out = sums[i];
-          out.gradient_x = sum_of(vector_sums, &Lanes::gx) + scalar_sums.gx;
-          out.gradient_y = sum_of(vector_sums, &Lanes::gy) + scalar_sums.gy;
-          out.moment_xx = sum_of(vector_sums, &Lanes::bxx) + scalar_sums.bxx;
-          out.moment_xy = sum_of(vector_sums, &Lanes::bxy) + scalar_sums.bxy;
-          out.moment_yx = sum_of(vector_sums, &Lanes::byx) + scalar_sums.byx;
-          out.moment_yy = sum_of(vector_sums, &Lanes::byy) + scalar_sums.byy;
-          out.velocity_xx = sum_of(vector_sums, &Lanes::uxx) + scalar_sums.uxx;
-          out.velocity_xy = sum_of(vector_sums, &Lanes::uxy) + scalar_sums.uxy;
-          out.velocity_yx = sum_of(vector_sums, &Lanes::uyx) + scalar_sums.uyx;
-          out.velocity_yy = sum_of(vector_sums, &Lanes::uyy) + scalar_sums.uyy;
+          gradient_x[i] += sum_of(vector_sums, &Lanes::gx) + scalar_sums.gx;
+          gradient_y[i] += sum_of(vector_sums, &Lanes::gy) + scalar_sums.gy;
+          if constexpr (kCorrect) {
+            moment_xx[i] += sum_of(vector_sums, &Lanes::bxx) + scalar_sums.bxx;
+            moment_xy[i] += sum_of(vector_sums, &Lanes::bxy) + scalar_sums.bxy;
+            moment_yy[i] += sum_of(vector_sums, &Lanes::byy) + scalar_sums.byy;
+            velocity_xx[i] += sum_of(vector_sums, &Lanes::uxx) + scalar_sums.uxx;
+            velocity_xy[i] += sum_of(vector_sums, &Lanes::uxy) + scalar_sums.uxy;
+            velocity_yx[i] += sum_of(vector_sums, &Lanes::uyx) + scalar_sums.uyx;
+            velocity_yy[i] += sum_of(vector_sums, &Lanes::uyy) + scalar_sums.uyy;
+          }
         }
       });
 }

@@ -11,21 +11,9 @@ namespace sph {
 
 namespace {
 
-/// U^2 = max_i |v_i|^2 (a max is exact in any order, so the same for any thread count),
-/// and V_i = m_i / rho_i into `volume`, once per particle rather than once per pair: one pass.
-double max_speed_squared_and_volumes(const Particles& p, std::int64_t n, int threads,
-                                     double* volume) {
-  const double *vx = p.vx.data(), *vy = p.vy.data(), *mass = p.mass.data();
-  const double* density = p.density.data();
-  double max_v2 = 0.0;
-  const int team = thread_count(threads);
-#pragma omp parallel for reduction(max : max_v2) schedule(dynamic, kIndexChunk) num_threads(team)
-  for (std::int64_t i = 0; i < n; ++i) {
-    max_v2 = std::max(max_v2, vx[i] * vx[i] + vy[i] * vy[i]);
-    volume[i] = mass[i] / density[i];
-  }
-  return max_v2;
-}
+/// The cubic spline whatever the scene's kernel (SimulationParams::kernel): the shift only
+/// regularises the arrangement.
+constexpr KernelKind kShiftKernel = KernelKind::cubic_spline;
 
 }  // namespace
 
@@ -37,43 +25,70 @@ ParticleShifter::ParticleShifter(const ShiftingParams& params, double smoothing_
       threads_(threads),
       isa_(isa) {}
 
+sweeps::ShiftSums ParticleShifter::sum_arrays() {
+  return {sums_[0].data(), sums_[1].data(), sums_[2].data(), sums_[3].data(), sums_[4].data(),
+          sums_[5].data(), sums_[6].data(), sums_[7].data(), sums_[8].data()};
+}
+
 void ParticleShifter::apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid,
                             double dt, double* extra_vx, double* extra_vy) {
-  // The pair loop writes the sums of every particle in the grid.
+  // The pair loop adds to the sums of every particle in the grid.
   if (grid.cell_start().back() != fluid) {
     throw std::invalid_argument("ParticleShifter::apply: the grid must hold the fluid particles");
   }
   const auto n = static_cast<std::int64_t>(fluid);
-  // Every entry is written below (no zeroing pass).
   shift_x_.resize(fluid);
   shift_y_.resize(fluid);
   volume_.resize(fluid);
-  sums_.resize(fluid);
-  double* volume = volume_.data();
-
-  const double max_v2 = max_speed_squared_and_volumes(particles, n, threads_, volume);
+  inverse_reference_.resize(fluid);
+  for (std::vector<double>& sum : sums_)
+    sum.resize(fluid);
   const double h = smoothing_length_;
+  const double inv_h = 1.0 / h, rest_density = rest_density_;
+  const double *vx = particles.vx.data(), *vy = particles.vy.data();
+  const double *mass = particles.mass.data(), *density = particles.density.data();
+  double *volume = volume_.data(), *inverse_reference = inverse_reference_.data();
+  const sweeps::ShiftSums sums = sum_arrays();
+  const bool correct = params_.correct_velocity;
+
+  // One pass: U^2 = max_i |v_i|^2 (a max is exact in any order, so the same for any thread
+  // count); the pair loop's inputs once per particle rather than once per pair, V_i = m_i /
+  // rho_i and 1 / f(dx_i / h) with dx_i = sqrt(m_i / rho0), the particle's own spacing; its
+  // sums zeroed.
+  double max_v2 = 0.0;
+#pragma omp parallel for reduction(max                                      \
+                                   : max_v2) schedule(dynamic, kIndexChunk) \
+    num_threads(thread_count(threads_))
+  for (std::int64_t i = 0; i < n; ++i) {
+    max_v2 = std::max(max_v2, vx[i] * vx[i] + vy[i] * vy[i]);
+    volume[i] = mass[i] / density[i];
+    inverse_reference[i] = with_shape(kShiftKernel, [&](auto shape) {
+      return 1.0 / shape.value(std::sqrt(mass[i] / rest_density) * inv_h);
+    });
+    sums.gradient_x[i] = sums.gradient_y[i] = 0.0;
+    if (correct) {
+      sums.moment_xx[i] = sums.moment_xy[i] = sums.moment_yy[i] = 0.0;
+      sums.velocity_xx[i] = sums.velocity_xy[i] = sums.velocity_yx[i] = sums.velocity_yy[i] = 0.0;
+    }
+  }
   // Sun et al. (2017) eq. 7: CFL Ma (2h)^2 = 4 h U dt at dt = CFL h / c; A = 4 is theirs.
   const double diffusion = params_.coefficient * h * std::sqrt(max_v2) * dt;
   if (diffusion == 0.0) return;  // at rest: nothing moves (and no division below)
 
-  // The cubic spline whatever the scene's kernel (SimulationParams::kernel): the shift only
-  // regularises the arrangement.
   sweeps::shift_pairs({.grid = &grid,
                        .threads = thread_count(threads_),
                        .smoothing_length = h,
-                       .rest_density = rest_density_,
                        .anti_clumping = params_.anti_clumping,
                        .anti_clumping_exponent = params_.anti_clumping_exponent,
                        .x = particles.x.data(),
                        .y = particles.y.data(),
-                       .vx = particles.vx.data(),
-                       .vy = particles.vy.data(),
-                       .mass = particles.mass.data(),
+                       .vx = vx,
+                       .vy = vy,
                        .volume = volume,
-                       .sums = sums_.data(),
-                       .correct_velocity = params_.correct_velocity,
-                       .kernel = KernelKind::cubic_spline},
+                       .inverse_reference = inverse_reference,
+                       .sums = sums,
+                       .correct_velocity = correct,
+                       .kernel = kShiftKernel},
                       isa_);
 
   apply_shifts(particles, n, diffusion, extra_vx, extra_vy);
@@ -88,14 +103,13 @@ void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double 
   double* vy = particles.vy.data();
   double* shift_x = shift_x_.data();
   double* shift_y = shift_y_.data();
-  const sweeps::ShiftSums* sums = sums_.data();
+  const sweeps::ShiftSums s = sum_arrays();
   const double cap = params_.max_shift * smoothing_length_;
   const bool correct = params_.correct_velocity;
 #pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads_))
   for (std::int64_t i = 0; i < n; ++i) {
-    const sweeps::ShiftSums& s = sums[i];
     // dr_i = -D sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij, |dr_i| <= max_shift h.
-    double sx = -diffusion * s.gradient_x, sy = -diffusion * s.gradient_y;
+    double sx = -diffusion * s.gradient_x[i], sy = -diffusion * s.gradient_y[i];
     const double length = std::hypot(sx, sy);
     if (length > cap) {
       sx *= cap / length;
@@ -108,19 +122,21 @@ void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double 
     if (!correct) continue;
     // grad v = U L with L = B^-1 (first-order consistent gradient); B is ~I on a regular
     // arrangement. A singular B (an isolated particle) falls back to the plain gradient.
-    const double det = s.moment_xx * s.moment_yy - s.moment_xy * s.moment_yx;
+    // B is symmetric: B_yx = B_xy (sweeps::ShiftSums).
+    const double bxx = s.moment_xx[i], bxy = s.moment_xy[i], byy = s.moment_yy[i];
+    const double det = bxx * byy - bxy * bxy;
     double lxx = 1.0, lxy = 0.0, lyx = 0.0, lyy = 1.0;
     if (std::abs(det) > 1e-6) {
-      lxx = s.moment_yy / det;
-      lxy = -s.moment_xy / det;
-      lyx = -s.moment_yx / det;
-      lyy = s.moment_xx / det;
+      lxx = byy / det;
+      lxy = -bxy / det;
+      lyx = -bxy / det;
+      lyy = bxx / det;
     }
     // (grad v)_ab = d v_a / d x_b = sum_c U_ac L_cb.
-    const double gxx = s.velocity_xx * lxx + s.velocity_xy * lyx;
-    const double gxy = s.velocity_xx * lxy + s.velocity_xy * lyy;
-    const double gyx = s.velocity_yx * lxx + s.velocity_yy * lyx;
-    const double gyy = s.velocity_yx * lxy + s.velocity_yy * lyy;
+    const double uxx = s.velocity_xx[i], uxy = s.velocity_xy[i];
+    const double uyx = s.velocity_yx[i], uyy = s.velocity_yy[i];
+    const double gxx = uxx * lxx + uxy * lyx, gxy = uxx * lxy + uxy * lyy;
+    const double gyx = uyx * lxx + uyy * lyx, gyy = uyx * lxy + uyy * lyy;
     // v_i <- v_i + (dr_i . grad) v_i (Lind et al. 2012).
     const double dvx = gxx * sx + gxy * sy, dvy = gyx * sx + gyy * sy;
     vx[i] += dvx;

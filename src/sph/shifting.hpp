@@ -23,10 +23,11 @@
 /// The particles must be in the grid's cell order (Simulation sorts its arrays by cell at
 /// every evaluation; the shift runs after that sort). The pair loop is a pair sweep
 /// (sweeps::shift_pairs, pair_sweeps.hpp: blocks of four neighbours, the same bits in the
-/// baseline and AVX2 copies): each particle sums its own neighbours over the full stencil
-/// in cell order and writes only its own entries, so the result is the same for any thread
-/// count. Nothing is carried from step to step.
+/// baseline and AVX2 copies) that visits each pair once over the forward stencil in the
+/// grid's row groups, as the force sweep, so the result is the same for any thread count.
+/// Nothing is carried from step to step.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -66,6 +67,8 @@ class ParticleShifter {
   /// to extra_vx/vy where given).
   void apply_shifts(Particles& particles, std::int64_t n, double diffusion, double* extra_vx,
                     double* extra_vy);
+  /// The pair loop's sums, pointers into sums_.
+  sweeps::ShiftSums sum_arrays();
 
   ShiftingParams params_;
   double smoothing_length_;
@@ -73,8 +76,11 @@ class ParticleShifter {
   int threads_;
   sweeps::Isa isa_;
   std::vector<double> shift_x_, shift_y_;
-  std::vector<double> volume_;           ///< V_j = m_j / rho_j, the pair loop's input
-  std::vector<sweeps::ShiftSums> sums_;  ///< the pair loop's sums, by particle
+  std::vector<double> volume_;             ///< V = m / rho, the pair loop's input
+  std::vector<double> inverse_reference_;  ///< 1 / f(dx / h), the pair loop's input
+  /// The pair loop's sums (sweeps::ShiftSums), by particle: the concentration gradient (x,
+  /// y), B (xx, xy, yy) and U (xx, xy, yx, yy).
+  std::array<std::vector<double>, 9> sums_;
 };
 
 }  // namespace sph
