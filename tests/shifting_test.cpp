@@ -177,8 +177,8 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-// The shift is a gather that writes only its own particle's entries, and the global speed
-// U is a max: every array is bitwise equal on 1 and 2 threads (leapfrog and
+// The shift's pair sweep adds to each particle in the row groups' fixed order, and the
+// global speed U is a max: every array is bitwise equal on 1 and 2 threads (leapfrog and
 // predictor-corrector, 20 steps of the shifted vortex, ~460 particles).
 TEST(Shifting, SameBitsOnOneAndTwoThreads) {
   for (const Integrator integrator : {Integrator::leapfrog, Integrator::predictor_corrector}) {
