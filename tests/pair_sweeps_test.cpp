@@ -3,10 +3,14 @@
 // in a fixed order, no fused multiply-add. So a result does not depend on the CPU.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "core_fixtures.hpp"
+#include "sph/kernel.hpp"
 #include "sph/neighbor_grid.hpp"
 #include "sph/pair_sweeps.hpp"
 
@@ -212,6 +216,135 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
       }
     }
   }
+}
+
+/// The shift's pair sums (sweeps::shift_pairs) of `in` with volumes m / rho, R = 0.2 and the
+/// anti-clumping exponent `exponent` (Sun et al.'s 4 by multiplication; a fraction by
+/// std::pow): the concentration gradient (x, y), B (xx, xy, yy), U (xx, xy, yx, yy).
+using ShiftResult = std::array<std::vector<double>, 9>;
+ShiftResult shift_sums(const Inputs& in, bool correct, int threads, sweeps::Isa isa,
+                       KernelKind kernel = KernelKind::cubic_spline, double exponent = 4.0) {
+  const Particles& p = in.s.particles;
+  const double h = in.s.params.smoothing_length, rho0 = in.s.params.fluid.rest_density;
+  std::vector<double> volume(p.size()), inverse_reference(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    volume[i] = p.mass[i] / p.density[i];
+    inverse_reference[i] = with_shape(
+        kernel, [&](auto shape) { return 1.0 / shape.value(std::sqrt(p.mass[i] / rho0) / h); });
+  }
+  ShiftResult sums;
+  for (std::vector<double>& sum : sums)
+    sum.assign(p.size(), 0.0);
+  sweeps::shift_pairs(
+      {.grid = &in.grid,
+       .threads = threads,
+       .smoothing_length = h,
+       .anti_clumping = 0.2,
+       .anti_clumping_exponent = exponent,
+       .x = p.x.data(),
+       .y = p.y.data(),
+       .vx = p.vx.data(),
+       .vy = p.vy.data(),
+       .volume = volume.data(),
+       .inverse_reference = inverse_reference.data(),
+       .sums = {sums[0].data(), sums[1].data(), sums[2].data(), sums[3].data(), sums[4].data(),
+                sums[5].data(), sums[6].data(), sums[7].data(), sums[8].data()},
+       .correct_velocity = correct,
+       .kernel = kernel},
+      isa);
+  return sums;
+}
+
+bool same_bits(const ShiftResult& a, const ShiftResult& b) {
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!same_bits(a[k], b[k])) return false;
+  }
+  return true;
+}
+
+// The shift's sweep, each pair once in the row groups (as the force sweep): the same bits on
+// 1 and 2 threads, and in the AVX2 copy as in the baseline one, for every kernel, with and
+// without the velocity correction's sums, equal and unequal masses, and an anti-clumping
+// exponent by multiplication (4) and by std::pow (2.5).
+TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
+  using sweeps::Isa;
+  const bool avx2 = sweeps::available(Isa::avx2);
+  for (const bool equal : {true, false}) {
+    const Inputs in(equal);
+    for (const KernelKind kernel :
+         {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
+      for (const bool correct : {true, false}) {
+        for (const double exponent : {4.0, 2.5}) {
+          SCOPED_TRACE(::testing::Message()
+                       << "equal masses " << equal << ", kernel " << static_cast<int>(kernel)
+                       << ", correct " << correct << ", exponent " << exponent);
+          const ShiftResult one = shift_sums(in, correct, 1, Isa::baseline, kernel, exponent);
+          EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, Isa::baseline, kernel, exponent)));
+          if (avx2) {
+            EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 1, Isa::avx2, kernel, exponent)));
+            EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, Isa::avx2, kernel, exponent)));
+          }
+          EXPECT_NE(one[0][0], 0.0);  // the sweep ran (a jittered lattice)
+          if (correct) {
+            EXPECT_GT(one[2][0], 0.5);  // B_xx: B ~ I on a (jittered) lattice
+          } else {
+            EXPECT_EQ(one[2][0], 0.0);  // B and U untouched
+            EXPECT_EQ(one[5][0], 0.0);
+          }
+        }
+      }
+    }
+  }
+  if (!avx2)
+    std::printf("no AVX2 copy in this build or on this CPU: baseline on 1 and 2 threads only\n");
+}
+
+// The shift's sweep against the formulas written out (shifting.hpp) in plain doubles over
+// every pair of particles, each with its minimum image, in the order of j, from i's side:
+// the blocks of four, the forward stencil (j's terms from i's pair loop) and the lanes'
+// summation change only the rounding. Tolerance
+// 1e-12 of each sum's scale (the sum of the terms' magnitudes); ~50 terms per particle.
+TEST(PairSweeps, ShiftSumsEqualTheFormulasOverAllPairs) {
+  const Inputs in(false);
+  const Particles& p = in.s.particles;
+  const double h = in.s.params.smoothing_length, rho0 = in.s.params.fluid.rest_density;
+  const double w = in.s.params.domain.width, hgt = in.s.params.domain.height;
+  const CubicSpline kernel(h);
+  const auto sums = shift_sums(in, true, 1, sweeps::best_isa());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::array<double, 9> sum{}, scale{};
+    const double inv_w_ref = 1.0 / kernel.value(std::sqrt(p.mass[i] / rho0));
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      if (j == i) continue;
+      const double dx = min_image(p.x[i] - p.x[j], w, 0.5 * w);
+      const double dy = min_image(p.y[i] - p.y[j], hgt, 0.5 * hgt);
+      const double r = std::hypot(dx, dy);
+      if (r >= kernel.support_radius()) continue;
+      const double volume = p.mass[j] / p.density[j];
+      const double gwx = kernel.gradient_factor(r) * dx, gwy = kernel.gradient_factor(r) * dy;
+      const double weight = volume * (1.0 + 0.2 * std::pow(kernel.value(r) * inv_w_ref, 4.0));
+      const double dvx = p.vx[j] - p.vx[i], dvy = p.vy[j] - p.vy[i];
+      // B_yx = -V dy gwx is B_xy's -V dx gwy (the sweep keeps one of the two).
+      const std::array<double, 9> terms = {
+          weight * gwx,       weight * gwy,       -volume * dx * gwx,
+          -volume * dx * gwy, -volume * dy * gwy, volume * dvx * gwx,
+          volume * dvx * gwy, volume * dvy * gwx, volume * dvy * gwy};
+      for (std::size_t k = 0; k < terms.size(); ++k) {
+        sum[k] += terms[k];
+        scale[k] += std::abs(terms[k]);
+      }
+    }
+    std::array<double, 9> swept;
+    for (std::size_t k = 0; k < swept.size(); ++k)
+      swept[k] = sums[k][i];
+    for (std::size_t k = 0; k < swept.size(); ++k) {
+      ASSERT_GT(scale[k], 0.0);
+      worst = std::max(worst, std::abs(swept[k] - sum[k]) / scale[k]);
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  std::printf("shift sums against the formulas: largest relative difference %.2e\n", worst);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #pragma once
 /// \file pair_sweeps.hpp
-/// The two pair sweeps of a force evaluation (forces.hpp), compiled twice: for baseline
-/// x86-64 and for AVX2, chosen at run time by what the CPU has.
+/// The pair sweeps: the two of a force evaluation (forces.hpp) and particle shifting's
+/// (shifting.hpp), compiled twice: for baseline x86-64 and for AVX2, chosen at run time by
+/// what the CPU has.
 ///
-/// Both run the pair loops on blocks of four neighbours (two SSE2 registers, or one AVX2
+/// Both copies run the pair loops on blocks of four neighbours (two SSE2 registers, or one AVX2
 /// register) with the same operations on each lane in the same order, no fused
 /// multiply-add, and the four lanes summed as (l0 + l1) + (l2 + l3): the two give the same bits
 /// (tests/pair_sweeps_test.cpp), so a result does not depend on the CPU it ran on.
@@ -84,6 +85,52 @@ struct ForcePairs {
   const double* inverse_density = nullptr;  ///< 1 / rho (diffusion only): no division per pair
 };
 
+/// The sums of the shift's pair loop (ParticleShifter, shifting.hpp), one array each
+/// [particles], with V_j = m_j / rho_j and dx_i = sqrt(m_i / rho0), over the neighbours
+/// j != i of each particle i:
+struct ShiftSums {
+  /// sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij [1/length] (Sun et al. 2017 eq. 7)
+  double* gradient_x;
+  double* gradient_y;
+  /// B = sum_j V_j (r_j - r_i) (x) grad_i W_ij [-] (Randles & Libersky 1996): symmetric
+  /// (grad_i W_ij is parallel to r_i - r_j), so B_yx is B_xy
+  double* moment_xx;
+  double* moment_xy;
+  double* moment_yy;
+  /// U = sum_j V_j (v_j - v_i) (x) grad_i W_ij [1/time]
+  double* velocity_xx;
+  double* velocity_xy;
+  double* velocity_yx;
+  double* velocity_yy;
+};
+
+/// The pair loop of particle shifting (ParticleShifter): adds the ShiftSums of every
+/// particle of the grid to its arrays (zero on entry), each pair once (the forward
+/// stencil, as the force sweep), grad_j W_ji = -grad_i W_ij:
+///   i gains V_j [1 + R (W_ij / W(dx_i))^n] g,  j gains -V_i [1 + R (W_ij / W(dx_j))^n] g,
+///   both -V (r_i - r_j) (x) g in B and V (v_j - v_i) (x) g in U (V the other's volume),
+/// with g = grad_i W_ij.
+struct ShiftPairs {
+  const NeighborGrid* grid;
+  int threads;  ///< >= 1
+  double smoothing_length;
+  double anti_clumping;           ///< R [-]
+  double anti_clumping_exponent;  ///< n [-]
+  const double* x;
+  const double* y;
+  const double* vx;
+  const double* vy;
+  const double* volume;  ///< V = m / rho [length^2]
+  /// 1 / f(dx_i / h) [-], f the kernel's shape (W = sigma/h^2 f): W_ij / W(dx_i) =
+  /// f(q_ij) / f(dx_i / h)
+  const double* inverse_reference;
+  ShiftSums sums;
+  /// B and U too (the Taylor velocity correction); else their arrays are not touched (they
+  /// may be null).
+  bool correct_velocity;
+  KernelKind kernel = KernelKind::cubic_spline;  ///< W and grad W of W = sigma/h^2 f(q)
+};
+
 /// The instruction sets the sweeps are compiled for.
 enum class Isa { baseline, avx2 };
 
@@ -96,15 +143,18 @@ const char* name(Isa isa);
 
 void density_pairs(const DensityPairs& in, Isa isa = best_isa());
 void force_pairs(const ForcePairs& in, Isa isa = best_isa());
+void shift_pairs(const ShiftPairs& in, Isa isa = best_isa());
 
 // One set per instruction set (pair_sweeps.inl); call them through the functions above.
 namespace baseline {
 void density_pairs(const DensityPairs& in);
 void force_pairs(const ForcePairs& in);
+void shift_pairs(const ShiftPairs& in);
 }  // namespace baseline
 namespace avx2 {
 void density_pairs(const DensityPairs& in);
 void force_pairs(const ForcePairs& in);
+void shift_pairs(const ShiftPairs& in);
 }  // namespace avx2
 
 }  // namespace sph::sweeps
