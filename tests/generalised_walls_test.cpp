@@ -232,8 +232,8 @@ top_speed = 1.0
 // Physics.
 
 // The tank at rest (hydrostatic_adami.toml at dx = 5 mm, to t = 0.25 s): mean |p - rho0 g d|
-// over the particles deeper than 0.2 H below 0.6 % of rho0 g H (measured 0.43 %), every speed
-// below 0.3 % of sqrt(g H) (0.13 %), d below the free surface dx/2 above the top row, and
+// over the particles deeper than 0.2 H below 0.4 % of rho0 g H (measured 0.25 %), every speed
+// below 0.2 % of sqrt(g H) (0.09 %), d below the free surface dx/2 above the top row, and
 // the rows next to the walls stay dx/2 from them (no gap: within 0.1 dx).
 TEST(GeneralisedWalls, HydrostaticTankHoldsItsPressureWithoutAGap) {
   SceneRun run = start(scene_path("hydrostatic_adami"), {"particles.spacing=0.005"});
@@ -258,8 +258,8 @@ TEST(GeneralisedWalls, HydrostaticTankHoldsItsPressureWithoutAGap) {
     ++deep;
   }
   error /= deep * rho0 * g * H;
-  EXPECT_LT(error, 0.006);
-  EXPECT_LT(fastest, 0.003 * std::sqrt(g * H));
+  EXPECT_LT(error, 0.004);
+  EXPECT_LT(fastest, 0.002 * std::sqrt(g * H));
   EXPECT_NEAR(lowest, 0.5 * dx, 0.1 * dx);
   EXPECT_NEAR(leftmost, 0.5 * dx, 0.1 * dx);
   EXPECT_NEAR(rightmost, 0.2 - 0.5 * dx, 0.1 * dx);

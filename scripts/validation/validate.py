@@ -115,6 +115,14 @@ def main():
         if exp == "probe":
             continue
         cmds.setdefault(exp, [0, c])[0] += 1
+    if only and (data / "meta.json").exists():
+        # A partial rerun: the report says which experiments are newer than the full run.
+        meta = json.loads((data / "meta.json").read_text())
+        meta.setdefault("reruns", []).append(dict(
+            experiments=sorted(only), commit=git("rev-parse", "--short", "HEAD"),
+            dirty=bool(git("status", "--porcelain", "--", "src", "assets")),
+            date=time.strftime("%Y-%m-%d %H:%M:%S %Z"), mode="quick" if a.quick else "full"))
+        (data / "meta.json").write_text(json.dumps(meta, indent=1) + "\n")
     if not only:
         write_csv(data / "commands.csv", [dict(experiment=k, runs=v[0], example=v[1]) for k, v in cmds.items()],
                   ["experiment", "runs", "example"])
