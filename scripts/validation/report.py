@@ -253,7 +253,7 @@ def main():
           "the body force's and the walls' work counted. Goals (issue 12): steady profile within 1 % of u_max, the "
           "transient within 2 %.\n")
         ok = [r for r in pois if r.get("status") == "completed" and r.get("t")]
-        w(table(["rows", "t", "max error / u_max", "mean error / u_max", "max |v| / u_max", "energy drift"],
+        w(table(["rows", "t", "max error / u_max", "mean error / u_max", "max v / u_max (abs)", "energy drift"],
                 [[r["rows_between_walls"], f(r["t"]), pct(r["max_error"]), pct(r["mean_error"]), pct(r["max_v"]),
                   f(r["energy_drift"])] for r in ok]))
         for n in sorted({int(r["rows_between_walls"]) for r in ok}):
