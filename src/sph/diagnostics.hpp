@@ -12,14 +12,17 @@ namespace sph {
 /// One row of diagnostics.csv.
 struct Diagnostics {
   std::int64_t step = 0;
-  double time = 0.0;               ///< [time]
-  double dt = 0.0;                 ///< the step just taken (0 before the first) [time]
-  double kinetic_energy = 0.0;     ///< sum m |v|^2 / 2
-  double internal_energy = 0.0;    ///< sum m u(rho), u from the EOS, u(rho0) = 0
-  double dissipated_energy = 0.0;  ///< accumulated artificial-viscosity heating
-  double total_energy = 0.0;       ///< kinetic + internal + dissipated + wall + gravity
-  double momentum_x = 0.0;         ///< sum m vx
-  double momentum_y = 0.0;         ///< sum m vy
+  double time = 0.0;             ///< [time]
+  double dt = 0.0;               ///< the step just taken (0 before the first) [time]
+  double kinetic_energy = 0.0;   ///< sum m |v|^2 / 2
+  double internal_energy = 0.0;  ///< sum m u(rho), u from the EOS, u(rho0) = 0
+  /// Accumulated heating: of the artificial and laminar viscosity and the density diffusion,
+  /// less the work of generalised walls and of a body force along a periodic axis on the
+  /// fluid (neither has a potential; docs/NUMERICS.md "Generalised walls").
+  double dissipated_energy = 0.0;
+  double total_energy = 0.0;  ///< kinetic + internal + dissipated + wall + gravity
+  double momentum_x = 0.0;    ///< sum m vx
+  double momentum_y = 0.0;    ///< sum m vy
   double density_min = 0.0;
   double density_max = 0.0;
   double density_mean = 0.0;

@@ -36,7 +36,7 @@ struct SimulationState {
   double time = 0.0;                       ///< [time]
   std::int64_t steps = 0;                  ///< steps taken
   double last_dt = 0.0;                    ///< the last step's dt [time]
-  double dissipated_energy = 0.0;          ///< accumulated viscous heating [energy]
+  double dissipated_energy = 0.0;          ///< accumulated heating (Diagnostics) [energy]
   double heating_rate = 0.0;               ///< dE_visc/dt at the current state [energy/time]
   std::int64_t force_evaluations = 0;      ///< evaluations so far
   std::int64_t last_force_violations = 0;  ///< particles over the force bound in the last step
