@@ -468,6 +468,43 @@ def stability(runner, cfg, outdir):
               ["integrator", "viscosity", "largest_stable_cfl", "first_unstable_cfl", "failure"])
 
 
+# The methods of the stability map by method (issue 16): each a --set list on the plain
+# scene (taylor_green_plain.toml), or the default scene itself.
+STABILITY_METHODS = {
+    "plain (spline h/dx 1.5, summation)": (TG, []),
+    "Wendland C2 h/dx 2": (TG, ["particles.kernel=\"wendland_c2\"", "particles.h_over_dx=2.0"]),
+    "continuity + Molteni diffusion": (TG, ["fluid.density=\"continuity\"", "fluid.initial_density=\"rest\"",
+                                            "fluid.density_diffusion=\"molteni\""]),
+    "default (shifting, Wendland C2)": (SCENES / "taylor_green.toml", []),
+}
+
+
+def stability_methods(runner, cfg, outdir):
+    """The stability map of leapfrog (the scenes' integrator) over cfl for each method of
+    STABILITY_METHODS, inviscid and with artificial viscosity: the kernel, the density
+    diffusion and the default scene's shifting beside the plain method (classify() as in
+    stability())."""
+    n, t_end = cfg["stab_n"], cfg["stab_t_end"]
+    specs, keys = [], []
+    for k, (method, (scene, msets)) in enumerate(STABILITY_METHODS.items()):
+        for visc, vsets in VISCOSITY.items():
+            for cfl in cfg["stab_cfls"]:
+                name = f"m{k}_{visc}_cfl{cfl:g}"
+                sets = [spacing(n), "time.integrator=leapfrog", f"time.cfl={cfl!r}", "output.csv_every=1"] + \
+                    msets + vsets
+                specs.append((name, scene, dict(sets=sets, t_end=t_end)))
+                keys.append((method, visc, cfl, name))
+    runs = runner.run_many("stability_methods", specs)
+    rows = []
+    for method, visc, cfl, name in keys:
+        r = runs[name]
+        state, worst = classify(r, cfg["stab_threshold"])
+        rows.append(dict(method=method, viscosity=visc, cfl=cfl, state=state, energy_error=worst,
+                         t_reached=r.diag["time"][-1], wall_s=r.wall, message=r.summary.get("message", "")))
+    write_csv(outdir / "stability_methods.csv", rows,
+              ["method", "viscosity", "cfl", "state", "energy_error", "t_reached", "wall_s", "message"])
+
+
 # ---------------------------------------------------------------- failure modes
 def failures(runner, cfg, outdir):
     """Each known failure and its signature, beside the run that does not fail."""

@@ -155,6 +155,30 @@ def stability():
     save(fig, "stability_map.png")
 
 
+def stability_methods():
+    r = rows("stability_methods.csv")
+    if not r:
+        return
+    cfls = sorted({num(x["cfl"]) for x in r})
+    methods = []
+    for x in r:
+        if x["method"] not in methods:
+            methods.append(x["method"])
+    labels = [f"{m} / {v}" for m in methods for v in ("inviscid", "av")]
+    code = {"stable": 0, "energy_growth": 1, "diverged": 2}
+    grid = np.full((len(labels), len(cfls)), np.nan)
+    for x in r:
+        grid[labels.index(f"{x['method']} / {x['viscosity']}"), cfls.index(num(x["cfl"]))] = code[x["state"]]
+    fig, ax = plt.subplots(figsize=(11, 4.5))
+    from matplotlib.colors import ListedColormap
+    ax.imshow(grid, cmap=ListedColormap(["#4caf50", "#ffb300", "#d32f2f"]), vmin=0, vmax=2, aspect="auto")
+    ax.set_xticks(range(len(cfls)), [f"{c:g}" for c in cfls]); ax.set_yticks(range(len(labels)), labels)
+    ax.set_xlabel("cfl (dt = cfl h / c), leapfrog")
+    ax.set_title("Stability map by method, Taylor-Green\ngreen: bounded; amber: energy growth > threshold; "
+                 "red: diverged (exit 3)")
+    save(fig, "stability_methods.png")
+
+
 def failures():
     r = rows("failure_curves.csv")
     p = rows("failure_pairs.csv")
@@ -296,7 +320,8 @@ def walls():
     save(fig, "walls.png")
 
 
-for f in (tg, tg_viscous, wave, convergence, conservation, stability, failures, work_precision, walls):
+for f in (tg, tg_viscous, wave, convergence, conservation, stability, stability_methods, failures, work_precision,
+          walls):
     try:
         f()
     except Exception as e:  # a chart that cannot be drawn must not hide the others

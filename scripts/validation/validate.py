@@ -81,6 +81,7 @@ def main():
         ("convergence_dt", lambda: ex.convergence_dt(runner, cfg, data)),
         ("conservation", lambda: ex.conservation(runner, cfg, data)),
         ("stability", lambda: ex.stability(runner, cfg, data)),
+        ("stability_methods", lambda: ex.stability_methods(runner, cfg, data)),
         ("failures", lambda: ex.failures(runner, cfg, data)),
         ("work_precision", lambda: ex.work_precision(runner, cfg, data)),
         ("tg_methods", lambda: ex.tg_methods(runner, cfg, data)),
