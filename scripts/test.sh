@@ -3,7 +3,7 @@
 # the tests (warnings as errors), checks formatting, and runs the whole test suite three
 # ways: the release build; the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (+ LeakSanitizer; the `sanitize` preset's build, in build-sanitize); and a minute of the
-# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 15 minutes on 2 cores.
+# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 minutes on 2 cores (19 min 40 s on a fresh clone here, Intel Xeon).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
