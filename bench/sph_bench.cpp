@@ -247,18 +247,7 @@ void BM_GeneralisedWalls(benchmark::State& state, int part) {
   while (fluid < particles.size() && particles.kind[fluid] == sph::ParticleKind::fluid)
     ++fluid;
   const sph::SimulationParams& p = scene.sim;
-  sph::ForceModel model{p.domain,
-                        sph::Kernel(p.kernel, p.smoothing_length),
-                        sph::EquationOfStateModel(p.fluid),
-                        p.fluid.viscosity,
-                        p.fluid.sound_speed,
-                        p.fluid.density,
-                        threads,
-                        p.walls,
-                        p.fluid.gravity_x,
-                        p.fluid.gravity_y,
-                        p.fluid.diffusion,
-                        p.fluid.rest_density};
+  const sph::ForceModel model = sph::force_model(p, threads);
   sph::ForceEvaluator evaluator(model);
   evaluator.set_walls(particles.x.data() + fluid, particles.y.data() + fluid,
                       particles.mass.data() + fluid, particles.size() - fluid);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "scene_run.hpp"
 #include "sph/eos.hpp"
 #include "sph/simulation.hpp"
 #include "sph/walls.hpp"
@@ -23,29 +24,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scene_path(const std::string& name) {
-  return fs::path(SPH_SOURCE_DIR) / "assets" / "scenes" / (name + ".toml");
-}
+using testing::scene_path;
+using testing::SceneRun;
 
 fs::path write_scene(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "sph_generalised_walls_test";
-  fs::create_directories(dir);
-  const fs::path path = dir / (name + ".toml");
-  std::ofstream(path) << text;
-  return path;
+  return testing::write_scene("sph_generalised_walls_test", name, text);
 }
 
-struct SceneRun {
-  scene::Scene scene;
-  std::unique_ptr<Simulation> sim;
-};
+/// A scene started on 2 threads (the walls' gathers run in parallel).
 SceneRun start(const fs::path& file, const std::vector<std::string>& overrides = {}) {
-  SceneRun run{scene::load_scene(file, overrides), nullptr};
-  run.scene.sim.threads = 2;
-  run.scene.sim.min_particles_per_thread = 1;
-  Particles particles = scene::make_particles(run.scene);
-  run.sim = std::make_unique<Simulation>(run.scene.sim, std::move(particles));
-  return run;
+  return testing::start(file, overrides, 2);
 }
 
 void run_to(Simulation& sim, double t) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
+#include "scene_run.hpp"
 #include "sph/simulation.hpp"
 
 namespace sph {
@@ -24,31 +25,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scene_path(const std::string& name) {
-  return fs::path(SPH_SOURCE_DIR) / "assets" / "scenes" / (name + ".toml");
-}
+using testing::scene_path;
+using testing::SceneRun;
+using testing::start;
 
 fs::path write_scene(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "sph_walls_test";
-  fs::create_directories(dir);
-  const fs::path path = dir / (name + ".toml");
-  std::ofstream(path) << text;
-  return path;
-}
-
-/// A shipped scene, loaded with `overrides`, and its simulation.
-struct SceneRun {
-  scene::Scene scene;
-  std::unique_ptr<Simulation> sim;
-};
-SceneRun start(const fs::path& file, const std::vector<std::string>& overrides = {},
-               int threads = 1) {
-  SceneRun run{scene::load_scene(file, overrides), nullptr};
-  run.scene.sim.threads = threads;
-  run.scene.sim.min_particles_per_thread = 1;  // every requested thread
-  Particles particles = scene::make_particles(run.scene);
-  run.sim = std::make_unique<Simulation>(run.scene.sim, std::move(particles));
-  return run;
+  return testing::write_scene("sph_walls_test", name, text);
 }
 
 /// The coarse dam break of the tests: dx = 4 mm (24 x 49 fluid particles), the walls'

@@ -428,6 +428,21 @@ def classify(run, threshold):
     return ("stable" if worst <= threshold else "energy_growth"), float(worst)
 
 
+def stability_limits(rows, first, groups):
+    """Per (rows[first], viscosity) group, in cfl order: the largest cfl below which every
+    cfl swept is stable, the first that is not, and how it fails."""
+    limits = []
+    for a, visc in groups:
+        xs = [r for r in rows if r[first] == a and r["viscosity"] == visc]
+        first_bad = next((r for r in xs if r["state"] != "stable"), None)
+        stable = xs[:xs.index(first_bad)] if first_bad else xs
+        limits.append({first: a, "viscosity": visc,
+                       "largest_stable_cfl": stable[-1]["cfl"] if stable else "none",
+                       "first_unstable_cfl": first_bad["cfl"] if first_bad else "none",
+                       "failure": first_bad["state"] if first_bad else ""})
+    return limits
+
+
 def stability(runner, cfg, outdir):
     n, t_end = cfg["stab_n"], cfg["stab_t_end"]
     specs = []
@@ -449,21 +464,7 @@ def stability(runner, cfg, outdir):
                                  message=r.summary.get("message", "")))
     write_csv(outdir / "stability.csv", rows,
               ["integrator", "viscosity", "cfl", "state", "energy_error", "t_reached", "message"])
-    limits = []
-    for integ in INTEGRATORS:
-        for visc in VISCOSITY:
-            largest = None
-            for r in rows:
-                if r["integrator"] == integ and r["viscosity"] == visc:
-                    if r["state"] != "stable":
-                        break
-                    largest = r["cfl"]
-            first_bad = next((r for r in rows if r["integrator"] == integ and r["viscosity"] == visc
-                              and r["state"] != "stable"), None)
-            limits.append(dict(integrator=integ, viscosity=visc,
-                               largest_stable_cfl=largest if largest is not None else "none",
-                               first_unstable_cfl=first_bad["cfl"] if first_bad else "none",
-                               failure=first_bad["state"] if first_bad else ""))
+    limits = stability_limits(rows, "integrator", [(i, v) for i in INTEGRATORS for v in VISCOSITY])
     write_csv(outdir / "stability_limits.csv", limits,
               ["integrator", "viscosity", "largest_stable_cfl", "first_unstable_cfl", "failure"])
 
@@ -503,6 +504,9 @@ def stability_methods(runner, cfg, outdir):
                          t_reached=r.diag["time"][-1], wall_s=r.wall, message=r.summary.get("message", "")))
     write_csv(outdir / "stability_methods.csv", rows,
               ["method", "viscosity", "cfl", "state", "energy_error", "t_reached", "wall_s", "message"])
+    limits = stability_limits(rows, "method", [(m, v) for m in STABILITY_METHODS for v in VISCOSITY])
+    write_csv(outdir / "stability_methods_limits.csv", limits,
+              ["method", "viscosity", "largest_stable_cfl", "first_unstable_cfl", "failure"])
 
 
 # ---------------------------------------------------------------- failure modes

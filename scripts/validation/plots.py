@@ -135,48 +135,40 @@ def conservation():
     save(fig, "conservation.png")
 
 
+def stability_grid(r, row_of, labels, xlabel, title, fname, width):
+    """A map of the runs `r` (rows of labels, one column per cfl) coloured by their state."""
+    cfls = sorted({num(x["cfl"]) for x in r})
+    code = {"stable": 0, "energy_growth": 1, "diverged": 2}
+    grid = np.full((len(labels), len(cfls)), np.nan)
+    for x in r:
+        grid[labels.index(row_of(x)), cfls.index(num(x["cfl"]))] = code[x["state"]]
+    fig, ax = plt.subplots(figsize=(width, 4.5))
+    from matplotlib.colors import ListedColormap
+    ax.imshow(grid, cmap=ListedColormap(["#4caf50", "#ffb300", "#d32f2f"]), vmin=0, vmax=2, aspect="auto")
+    ax.set_xticks(range(len(cfls)), [f"{c:g}" for c in cfls]); ax.set_yticks(range(len(labels)), labels)
+    ax.set_xlabel(xlabel)
+    ax.set_title(title + "\ngreen: bounded; amber: energy growth > threshold; red: diverged (exit 3)")
+    save(fig, fname)
+
+
 def stability():
     r = rows("stability.csv")
     if not r:
         return
-    cfls = sorted({num(x["cfl"]) for x in r})
-    labels = [f"{i} / {v}" for i in INTEGRATORS for v in ("inviscid", "av")]
-    code = {"stable": 0, "energy_growth": 1, "diverged": 2}
-    grid = np.full((len(labels), len(cfls)), np.nan)
-    for x in r:
-        grid[labels.index(f"{x['integrator']} / {x['viscosity']}"), cfls.index(num(x["cfl"]))] = code[x["state"]]
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    from matplotlib.colors import ListedColormap
-    ax.imshow(grid, cmap=ListedColormap(["#4caf50", "#ffb300", "#d32f2f"]), vmin=0, vmax=2, aspect="auto")
-    ax.set_xticks(range(len(cfls)), [f"{c:g}" for c in cfls]); ax.set_yticks(range(len(labels)), labels)
-    ax.set_xlabel("cfl (dt = cfl h / c)")
-    ax.set_title("Stability map, Taylor-Green\ngreen: bounded; amber: energy growth > threshold; "
-                 "red: diverged (exit 3)")
-    save(fig, "stability_map.png")
+    stability_grid(r, lambda x: f"{x['integrator']} / {x['viscosity']}",
+                   [f"{i} / {v}" for i in INTEGRATORS for v in ("inviscid", "av")],
+                   "cfl (dt = cfl h / c)", "Stability map, Taylor-Green", "stability_map.png", 10)
 
 
 def stability_methods():
     r = rows("stability_methods.csv")
     if not r:
         return
-    cfls = sorted({num(x["cfl"]) for x in r})
-    methods = []
-    for x in r:
-        if x["method"] not in methods:
-            methods.append(x["method"])
-    labels = [f"{m} / {v}" for m in methods for v in ("inviscid", "av")]
-    code = {"stable": 0, "energy_growth": 1, "diverged": 2}
-    grid = np.full((len(labels), len(cfls)), np.nan)
-    for x in r:
-        grid[labels.index(f"{x['method']} / {x['viscosity']}"), cfls.index(num(x["cfl"]))] = code[x["state"]]
-    fig, ax = plt.subplots(figsize=(11, 4.5))
-    from matplotlib.colors import ListedColormap
-    ax.imshow(grid, cmap=ListedColormap(["#4caf50", "#ffb300", "#d32f2f"]), vmin=0, vmax=2, aspect="auto")
-    ax.set_xticks(range(len(cfls)), [f"{c:g}" for c in cfls]); ax.set_yticks(range(len(labels)), labels)
-    ax.set_xlabel("cfl (dt = cfl h / c), leapfrog")
-    ax.set_title("Stability map by method, Taylor-Green\ngreen: bounded; amber: energy growth > threshold; "
-                 "red: diverged (exit 3)")
-    save(fig, "stability_methods.png")
+    methods = list(dict.fromkeys(x["method"] for x in r))
+    stability_grid(r, lambda x: f"{x['method']} / {x['viscosity']}",
+                   [f"{m} / {v}" for m in methods for v in ("inviscid", "av")],
+                   "cfl (dt = cfl h / c), leapfrog", "Stability map by method, Taylor-Green",
+                   "stability_methods.png", 11)
 
 
 def failures():

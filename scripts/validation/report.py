@@ -350,27 +350,13 @@ def main():
                 [[r["integrator"], r["viscosity"], r["largest_stable_cfl"], r["first_unstable_cfl"], r["failure"]] for r in lim]))
         w(f"![stability map]({rel}/stability_map.png)\n")
     commands("stability")
-    sm = rows("stability_methods.csv")
-    if sm:
+    sml = rows("stability_methods_limits.csv")
+    if sml:
         w("By method (issue 16: the kernel, the density diffusion and the default scene's shifting), leapfrog, the "
           "same lattice, end time and classification; the largest stable cfl as above:\n")
-        methods = []
-        for r in sm:
-            if r["method"] not in methods:
-                methods.append(r["method"])
-        body = []
-        for m in methods:
-            for visc in ("inviscid", "av"):
-                xs = sorted([r for r in sm if r["method"] == m and r["viscosity"] == visc], key=lambda r: num(r["cfl"]))
-                largest, first_bad = None, None
-                for r in xs:
-                    if r["state"] != "stable":
-                        first_bad = r
-                        break
-                    largest = r["cfl"]
-                body.append([m, visc, largest if largest is not None else "none",
-                             first_bad["cfl"] if first_bad else "none", first_bad["state"] if first_bad else ""])
-        w(table(["method", "viscosity", "largest stable cfl", "first unstable cfl", "how it fails"], body))
+        w(table(["method", "viscosity", "largest stable cfl", "first unstable cfl", "how it fails"],
+                [[r["method"], r["viscosity"], r["largest_stable_cfl"], r["first_unstable_cfl"], r["failure"]]
+                 for r in sml]))
         w(f"![stability map by method]({rel}/stability_methods.png)\n")
         commands("stability_methods")
 

@@ -726,23 +726,18 @@ std::vector<Key> wall_and_shifting_keys() {
   at(keys, "walls.p1").rule = "> p2";
   // Each model's own keys are written (to_toml) only in a scene of that model: the other's
   // are refused when set (scene.cpp, check_wall_model).
-  for (const std::string_view path : {"walls.spacing", "walls.strength", "walls.cutoff", "walls.p1",
-                                      "walls.p2", "walls.in_density"}) {
-    Key& key = at(keys, path);
-    key.write = [write = key.write](const Scene& scene) -> std::optional<std::string> {
-      if (scene.sim.walls.generalised()) return std::nullopt;
-      return write(scene);
-    };
-  }
-  for (const std::string_view path :
-       {"walls.layers", "walls.free_slip", "walls.left_speed", "walls.right_speed",
-        "walls.bottom_speed", "walls.top_speed"}) {
-    Key& key = at(keys, path);
-    key.write = [write = key.write](const Scene& scene) -> std::optional<std::string> {
-      if (!scene.sim.walls.generalised()) return std::nullopt;
-      return write(scene);
-    };
-  }
+  const auto only_for = [&](const auto& paths, bool generalised) {
+    for (const std::string_view path : paths) {
+      Key& key = at(keys, path);
+      key.write = [write = key.write,
+                   generalised](const Scene& scene) -> std::optional<std::string> {
+        if (scene.sim.walls.generalised() != generalised) return std::nullopt;
+        return write(scene);
+      };
+    }
+  };
+  only_for(repulsive_wall_keys, false);
+  only_for(generalised_wall_keys, true);
   for (Key& key : keys)
     key.after_layout = true;
   return keys;

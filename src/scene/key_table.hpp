@@ -5,6 +5,7 @@
 /// unknown-key check, the error messages and the key reference of docs/SCENES.md
 /// (key_reference_markdown) all walk this table. Private to src/scene.
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -59,5 +60,13 @@ std::string_view key_of_field(std::string_view field);
 
 /// The keys read before (false) or after (true) the lattice layout, in table order.
 void read_keys(const SceneReader& reader, Scene& scene, const Layout& layout, bool after_layout);
+
+/// The keys of each wall model (walls.model): a scene of one model refuses the other's and
+/// writes only its own.
+inline constexpr std::array<std::string_view, 6> repulsive_wall_keys{
+    "walls.spacing", "walls.strength", "walls.cutoff", "walls.p1", "walls.p2", "walls.in_density"};
+inline constexpr std::array<std::string_view, 6> generalised_wall_keys{
+    "walls.layers",      "walls.free_slip",    "walls.left_speed",
+    "walls.right_speed", "walls.bottom_speed", "walls.top_speed"};
 
 }  // namespace sph::scene::detail

@@ -431,13 +431,8 @@ bool has_walls(const Scene& scene) {
 /// cannot do (a hexagonal lattice, segments, a region): scene errors at the key.
 void check_wall_model(const SceneReader& reader, const Scene& scene) {
   const bool generalised = scene.sim.walls.generalised();
-  static constexpr std::array<std::string_view, 6> repulsive_keys{
-      "walls.spacing", "walls.strength", "walls.cutoff",
-      "walls.p1",      "walls.p2",       "walls.in_density"};
-  static constexpr std::array<std::string_view, 6> generalised_keys{
-      "walls.layers",      "walls.free_slip",    "walls.left_speed",
-      "walls.right_speed", "walls.bottom_speed", "walls.top_speed"};
-  for (const std::string_view key : generalised ? repulsive_keys : generalised_keys) {
+  for (const std::string_view key :
+       generalised ? detail::repulsive_wall_keys : detail::generalised_wall_keys) {
     if (reader.find(key) != nullptr) {
       reader.fail(key, std::string("applies to walls.model = \"") +
                            (generalised ? "repulsive" : "generalised") +

@@ -152,6 +152,16 @@ enum class WallModel { repulsive, generalised };
 /// The box's edges, in the order of the per-side arrays of WallParams.
 enum class WallSide : std::uint8_t { left = 0, right = 1, bottom = 2, top = 3 };
 
+/// The fluid's parameters with g only along the closed axes of `domain`: the part of g that
+/// has a potential and weighs on a column (along a periodic axis g drives a flow instead:
+/// FluidParams::gravity_x). Used for the gravity energy, the hydrostatic initial density and
+/// Fourtakas et al.'s hydrostatic density difference.
+inline FluidParams with_closed_axis_gravity(FluidParams fluid, const Domain& domain) {
+  if (domain.periodic_x) fluid.gravity_x = 0.0;
+  if (domain.periodic_y) fluid.gravity_y = 0.0;
+  return fluid;
+}
+
 /// Wall particles (ParticleKind::wall) and their repulsive force, (S-22) in the form of
 /// Monaghan (1994): a wall particle at distance r < r0 pushes a fluid particle with
 ///     a = D [ (r0/r)^p1 - (r0/r)^p2 ] r_vec / r^2     (force per unit mass, r_vec from the

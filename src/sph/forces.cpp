@@ -193,7 +193,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
         grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
           if (walls_->near[cell] == 0) {  // no wall particle in reach
             for (std::uint32_t i = k0; i < k1; ++i) {
-              density[i] = value_norm * (sum_mass * sum[i] + 0.0);
+              density[i] = value_norm * (sum_mass * sum[i]);
               set_pressure(i);
             }
             return;

@@ -46,6 +46,22 @@ struct ForceModel {
   double rest_density = 1.0;
 };
 
+/// The force model of a run's parameters, `threads` OpenMP threads (0 = the default).
+inline ForceModel force_model(const SimulationParams& p, int threads) {
+  return ForceModel{p.domain,
+                    Kernel(p.kernel, p.smoothing_length),
+                    EquationOfStateModel(p.fluid),
+                    p.fluid.viscosity,
+                    p.fluid.sound_speed,
+                    p.fluid.density,
+                    threads,
+                    p.walls,
+                    p.fluid.gravity_x,
+                    p.fluid.gravity_y,
+                    p.fluid.diffusion,
+                    p.fluid.rest_density};
+}
+
 class ForceEvaluator {
  public:
   explicit ForceEvaluator(const ForceModel& model) : model_(model) {}

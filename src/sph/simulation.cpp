@@ -97,18 +97,7 @@ struct Simulation::Impl {
       : params(p),
         state(std::move(initial)),
         threads(threads_for(p, state.particles.size())),
-        model{p.domain,
-              Kernel(p.kernel, p.smoothing_length),
-              EquationOfStateModel(p.fluid),
-              p.fluid.viscosity,
-              p.fluid.sound_speed,
-              p.fluid.density,
-              threads,
-              p.walls,
-              p.fluid.gravity_x,
-              p.fluid.gravity_y,
-              p.fluid.diffusion,
-              p.fluid.rest_density},
+        model(force_model(p, threads)),
         evaluator(model),
         grid(p.domain, CubicSpline(p.smoothing_length).support_radius()),
         shifter(p.shifting, p.smoothing_length, p.fluid.rest_density, threads) {
@@ -190,9 +179,7 @@ struct Simulation::Impl {
   /// rho = rho0 + gamma dp / c^2, of (S-16) rho = rho0 (1 + dp / p0)^(1/gamma).
   void hydrostatic_density() {
     // Only along closed axes: along a periodic one g drives a flow, with no column to weigh.
-    FluidParams f = params.fluid;
-    if (params.domain.periodic_x) f.gravity_x = 0.0;
-    if (params.domain.periodic_y) f.gravity_y = 0.0;
+    const FluidParams f = with_closed_axis_gravity(params.fluid, params.domain);
     const double g = std::hypot(f.gravity_x, f.gravity_y);
     if (g == 0.0) {
       std::fill_n(state.particles.density.begin(), fluid, f.rest_density);
@@ -210,7 +197,7 @@ struct Simulation::Impl {
       // (the wall's face is dx/2 from the outermost row), so the free surface is dx/2 above
       // the highest particle, dx = sqrt(m / rho0) the lattice spacing (to the lattice sum's
       // rounding, far below 1 %).
-      top += 0.5 * std::sqrt(state.particles.mass[0] / f.rest_density);
+      top += 0.5 * lattice_spacing();
     }
     const double c2 = f.sound_speed * f.sound_speed;
     const double p0 = f.rest_density * c2 / f.gamma;  // (S-16) p0 = rho0 c0^2 / gamma
@@ -220,6 +207,12 @@ struct Simulation::Impl {
                                        ? f.rest_density + f.gamma * rise / c2
                                        : f.rest_density * std::pow(1.0 + rise / p0, 1.0 / f.gamma);
     }
+  }
+
+  /// dx of the fluid's lattice, sqrt(m / rho0) of the first fluid particle (to the lattice
+  /// sum's rounding, far below 1 %); 0 without fluid.
+  double lattice_spacing() const {
+    return fluid > 0 ? std::sqrt(state.particles.mass[0] / params.fluid.rest_density) : 0.0;
   }
 
   bool continuity() const { return params.fluid.density == DensityMethod::continuity; }
@@ -504,8 +497,7 @@ struct Simulation::Impl {
     // Along a closed axis the walls must keep the fluid in: inside the box, or, with
     // generalised walls, short of their first layer of particles, dx/2 beyond the box's edge
     // (a fluid particle may come closer to the wall particles than its initial dx/2).
-    const double margin =
-        params.walls.generalised() && fluid > 0 ? 0.5 * std::sqrt(p.mass[0] / rho0) : 0.0;
+    const double margin = params.walls.generalised() ? 0.5 * lattice_spacing() : 0.0;
     auto outside = [=](std::size_t i) {
       return (closed_x & !((px[i] >= -margin) & (px[i] <= w + margin))) |
              (closed_y & !((py[i] >= -margin) & (py[i] <= hgt + margin)));
@@ -653,10 +645,8 @@ Diagnostics Simulation::diagnostics() const {
   d.wall_energy = impl_->evaluator.wall_energy(impl_->state.particles, impl_->fluid);
   // The potential -m g . r only along closed axes (along a periodic one g's work is in the
   // dissipated energy: FluidParams::gravity_x).
-  FluidParams potential = impl_->params.fluid;
-  if (impl_->params.domain.periodic_x) potential.gravity_x = 0.0;
-  if (impl_->params.domain.periodic_y) potential.gravity_y = 0.0;
-  measure(impl_->state.particles, potential, d, impl_->threads);
+  measure(impl_->state.particles,
+          with_closed_axis_gravity(impl_->params.fluid, impl_->params.domain), d, impl_->threads);
   return d;
 }
 
