@@ -4,12 +4,15 @@
 // 1024^2), and of PNG encoding. llvmpipe runs on the CPU: the figures depend on the core
 // count (LP_NUM_THREADS caps it) and are printed with the GL renderer.
 //   render_bench --benchmark_out=render_bench.csv --benchmark_out_format=csv
-// Columns: ms_per_frame, particles, pixels (the frame's side), fps.
+// Columns: ms_per_frame, particles, pixels (the frame's side), fps; BM_DefaultSceneFrame
+// also cpu_ms_per_frame (the whole process's CPU time, llvmpipe's threads included: what a
+// frame takes from a simulation sharing the cores) against RenderSettings::field_subsampling.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -87,6 +90,46 @@ void BM_RenderField(benchmark::State& state) {
   report(state, renderer, since(start));
 }
 
+/// The process's CPU time [s], every thread's.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// A frame like the default scene's: 2916 particles (54 x 54 in the unit box; the scene has
+// 50 x 58) at h = 2 dx, 512 x 512, the speed of a Taylor-Green field, by accumulation
+// grid: range(0) is RenderSettings::field_subsampling (0: automatic, 4 here).
+void BM_DefaultSceneFrame(benchmark::State& state) {
+  static const sph::render::testing::Lattice l = [] {
+    auto lat = sph::render::testing::square_lattice(54, 54, 1.0, 1.0, 1.0, 2.0);
+    for (std::size_t i = 0; i < lat.particles.size(); ++i) {
+      const double k = 6.283185307179586;
+      lat.particles.vx[i] = std::cos(k * lat.particles.x[i]) * std::sin(k * lat.particles.y[i]);
+      lat.particles.vy[i] = -std::sin(k * lat.particles.x[i]) * std::cos(k * lat.particles.y[i]);
+    }
+    return lat;
+  }();
+  RenderSettings s;
+  s.width = 512;
+  s.height = 512;
+  s.quantity = sph::render::Quantity::speed;
+  s.field_subsampling = static_cast<int>(state.range(0));
+  Renderer renderer(s);
+  benchmark::DoNotOptimize(renderer.render(input_of(l)));  // range, layout, targets
+  const double cpu0 = process_cpu_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(renderer.render(input_of(l)));
+  const double seconds = since(start);
+  const double frames =
+      static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
+  state.counters["ms_per_frame"] = 1e3 * seconds / frames;
+  state.counters["cpu_ms_per_frame"] = 1e3 * (process_cpu_seconds() - cpu0) / frames;
+  state.counters["subsampling"] = static_cast<double>(state.range(0));
+  state.SetLabel(renderer.gl_renderer());
+}
+
 void BM_RenderParticles(benchmark::State& state) {
   const auto& l = lattice(static_cast<int>(state.range(0)));
   Renderer renderer(settings(Mode::particles, state));
@@ -134,6 +177,13 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_RenderField)->Apply(sizes)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultSceneFrame)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_RenderParticles)->Apply(sizes)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RenderFieldAndPng)
     ->Args({2900, 512})

@@ -439,6 +439,70 @@ TEST(Renderer, VorticityOfAShearIsTheAnalyticCurl) {
   EXPECT_GE(a.range()->second, 0.98 * k * u0);
 }
 
+// The field's sums sampled 4 (or 2) pixels apart and interpolated bilinearly show the same
+// picture as sums at every pixel: the default scene's geometry (h = 2 dx, 512^2, 54^2
+// particles, about 17 px per h, so the automatic grid is 4 px) with a Taylor-Green speed
+// field, and a worst case, random values per particle (the field varies on the scale of h).
+// Measured at 4 px: the smooth field differs by at most 1 unit of 255 per channel (RMS 0.25,
+// the 8-bit rounding of values a hair apart), the random one by at most 2 (RMS 0.35);
+// bounds max 2 / RMS 0.5 and max 4 / RMS 0.7.
+TEST(Renderer, CoarseSumsGiveTheSamePictureAsSumsAtEveryPixel) {
+  Lattice l = square_lattice(54, 54, 1.0, 1.0, 1.0, 2.0);
+  const double k = 2.0 * std::numbers::pi;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double> smooth(l.particles.size()), random(l.particles.size());
+  for (std::size_t i = 0; i < l.particles.size(); ++i) {
+    const double x = l.particles.x[i], y = l.particles.y[i];
+    smooth[i] = std::hypot(std::cos(k * x) * std::sin(k * y), std::sin(k * x) * std::cos(k * y));
+    random[i] = uniform(rng);
+  }
+  struct Case {
+    const char* name;
+    const std::vector<double>* values;
+    double max_bound, rms_bound;
+  };
+  for (const Case& c : {Case{"smooth", &smooth, 2.0, 0.5}, Case{"random", &random, 4.0, 0.7}}) {
+    SCOPED_TRACE(c.name);
+    RenderSettings s;
+    s.quantity = Quantity::custom;
+    s.has_range = true;
+    s.range_min = 0.0;
+    s.range_max = 1.0;
+    s.draw_colorbar = false;
+    s.draw_time = false;
+    s.field_subsampling = 1;
+    Renderer every_pixel(s);
+    const Image exact = every_pixel.render(input_of(l, *c.values));
+    Image automatic;
+    for (const int scale : {0, 2, 4}) {
+      s.field_subsampling = scale;
+      Renderer coarse(s);
+      const Image image = coarse.render(input_of(l, *c.values));
+      const PixelRect rect = *coarse.field_rect();
+      const double max_diff = image_metric(crop(exact, rect), crop(image, rect), Metric::max);
+      const double rms_diff = image_metric(crop(exact, rect), crop(image, rect), Metric::rmse);
+      RecordProperty(std::string(c.name) + "_max_" + std::to_string(scale),
+                     std::to_string(max_diff));
+      EXPECT_LE(max_diff, c.max_bound) << scale;
+      EXPECT_LE(rms_diff, c.rms_bound) << scale;
+      RecordProperty(std::string(c.name) + "_rms_" + std::to_string(scale),
+                     std::to_string(rms_diff));
+      if (scale == 0) automatic = image;
+      if (scale == 4) {
+        // The automatic grid here is the 4 px one.
+        EXPECT_EQ(image_metric(automatic, image, Metric::max), 0.0);
+        write_png(test_output(std::string("subsampled_") + c.name + ".png"), image);
+        // A picture, not a blank: the coarse grid keeps the field's structure.
+        EXPECT_GT(distinct_colours(crop(image, rect)), 100u);
+      }
+    }
+  }
+  RenderSettings bad;
+  bad.field_subsampling = 3;
+  EXPECT_NE(check_settings(bad).find("field_subsampling"), std::string::npos);
+}
+
 // Empty space (no particle within 2h) is the map's empty colour, not the frame's.
 TEST(Renderer, EmptySpaceHasTheMapsEmptyColour) {
   Lattice l = square_lattice(32, 32);
@@ -656,7 +720,7 @@ TEST(Renderer, ShaderSearchOrder) {
   ::setenv("SPH_SHADER_DIR", "/from/env", 1);
   EXPECT_EQ(Renderer::find_shader_dir(s), "/from/env");
   ::unsetenv("SPH_SHADER_DIR");
-  EXPECT_TRUE(std::filesystem::exists(Renderer::find_shader_dir(s) / "splat.frag"));
+  EXPECT_TRUE(std::filesystem::exists(Renderer::find_shader_dir(s) / "field_resolve.frag"));
 }
 
 }  // namespace

@@ -227,9 +227,9 @@ TEST(MemoryEstimate, CountsWallParticlesTheirGridAndTheirClearanceGrid) {
   EXPECT_EQ(fine.peak(), fine.base + fine.setup);
 }
 
-// Frames: a fixed part, 34 bytes a pixel (render targets 12, read-back 4, six RGB frames in
-// flight 18) and the particles' GL data: for the field 80 a particle plus llvmpipe's
-// binned triangles (240 a particle, at most 128 MiB), for the particles 240 a particle.
+// Frames: a fixed part, 50 bytes a pixel (the field's sums 24, the RGBA8 target 4, read-back
+// 4, six RGB frames in flight 18) and the particles' data: for the field the splats' 16 a
+// particle (the sums are added on the CPU), for the particles' discs 240 a particle.
 TEST(MemoryEstimate, CountsFramesByPixelAndByParticle) {
   MemoryInputs in = fluid_only(10000, 0);
   in.frame_width = 800;
@@ -238,16 +238,16 @@ TEST(MemoryEstimate, CountsFramesByPixelAndByParticle) {
   in.render = true;
   const std::int64_t field = estimate_memory(in).frames;
   in.frame_width = 1600;
-  EXPECT_EQ(estimate_memory(in).frames - field, 800 * 600 * 34);
+  EXPECT_EQ(estimate_memory(in).frames - field, 800 * 600 * 50);
   in.frame_width = 800;
   in.fluid_particles = 20000;
-  // per particle: the GL instance data and llvmpipe's (80), its binned triangles (240) and
-  // the render thread's three snapshots (3 x 57)
-  EXPECT_EQ(estimate_memory(in).frames - field, 10000 * (80 + 240 + 3 * 57));
+  // per particle: the splats' instance data (16) and the render thread's three snapshots
+  // (3 x 57)
+  EXPECT_EQ(estimate_memory(in).frames - field, 10000 * (16 + 3 * 57));
   in.fluid_particles = 10000000;
   const std::int64_t many = estimate_memory(in).frames;
   in.fluid_particles = 11000000;
-  EXPECT_EQ(estimate_memory(in).frames - many, 1000000 * (80 + 3 * 57));  // binned at the cap
+  EXPECT_EQ(estimate_memory(in).frames - many, 1000000 * (16 + 3 * 57));  // no cap, no bins
   in.particle_frames = true;
   const std::int64_t discs = estimate_memory(in).frames;
   in.fluid_particles = 10000000;

@@ -46,18 +46,17 @@ constexpr std::int64_t kSetupWallBytes = 120;
 constexpr std::int64_t kCellBytes = 8;
 
 // The renderer. Its GL context, llvmpipe's threads and compiled shaders (measured);
-// per pixel: the two render targets (RG32F 8 + RGBA8 4), the read-back (4) and RGB frames
-// (3 each) in flight: the one being drawn, FrameWriter's queue of 4 and the one it
-// encodes. Per particle, frames of the field: the instance data (16) and its GL buffer
-// (16) and llvmpipe's vertex data (48, measured), plus its binned triangles, about 240 a
-// particle up to some 128 MiB, where it flushes (measured); frames of the particles: 240
-// a particle in all (measured, no such bound).
+// per pixel: the field's sums (render/field_sums.hpp: planar and interleaved on the CPU and
+// the RG32F texture, 8 each where the grid is every pixel's, less on a coarser one), the
+// RGBA8 target (4), the read-back (4) and RGB frames (3 each) in flight: the one being
+// drawn, FrameWriter's queue of 4 and the one it encodes. Per particle, frames of the
+// field: the splats' instance data (16; the sums are added on the CPU, so nothing goes to
+// GL); frames of the particles: 240 a particle in all (measured: instance data, its GL
+// buffer, llvmpipe's vertex data and binned triangles).
 constexpr std::int64_t kRendererBytes = std::int64_t{26} << 20;
 constexpr std::int64_t kFramesInFlight = 6;
-constexpr std::int64_t kPixelBytes = 8 + 4 + 4 + 3 * kFramesInFlight;
-constexpr std::int64_t kFieldParticleBytes = 80;
-constexpr std::int64_t kBinnedParticleBytes = 240;
-constexpr std::int64_t kBinnedBytesMax = std::int64_t{128} << 20;
+constexpr std::int64_t kPixelBytes = 3 * 8 + 4 + 4 + 3 * kFramesInFlight;
+constexpr std::int64_t kFieldParticleBytes = 16;
 // The render thread's snapshots (app/frame_output.hpp): the one being drawn and at most two
 // queued, each with x, y, mass, density, vx, vy (6 doubles), the kind (1 byte) and the
 // quantity's own array (at most a double).
@@ -236,10 +235,7 @@ MemoryEstimate estimate_memory(const MemoryInputs& in) {
         std::int64_t{std::max(in.frame_width, 0)} * std::max(in.frame_height, 0);
     e.frames = kRendererBytes + times(pixels, kPixelBytes);
     e.frames += times(all, kSnapshotParticleBytes);
-    e.frames += in.particle_frames
-                    ? times(all, kDiscParticleBytes)
-                    : times(all, kFieldParticleBytes) +
-                          std::min(times(all, kBinnedParticleBytes), kBinnedBytesMax);
+    e.frames += times(all, in.particle_frames ? kDiscParticleBytes : kFieldParticleBytes);
   }
   e.output = std::max(in.vtk ? times(all, kVtkBytes) : 0,
                       in.checkpoint ? times(all, kCheckpointBytes) : 0);

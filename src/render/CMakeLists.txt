@@ -46,6 +46,7 @@ add_library(sph_render_common OBJECT
   colorbar_layout.cpp
   colormap.cpp
   colormap_data.cpp
+  field_sums.cpp
   frame_schedule.cpp
   frame_writer.cpp
   image_diff.cpp
@@ -53,6 +54,11 @@ add_library(sph_render_common OBJECT
   renderer.cpp
   text.cpp
 )
+# The field's sums loop over every sample point in each particle's support: without errno
+# and FP-trap semantics (neither is used) GCC if-converts the spline's two branches and
+# vectorises it; the values are the same as the scalar loop's (no reassociation).
+set_source_files_properties(field_sums.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(sph_render_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sph_render_common
   PUBLIC sph::core Threads::Threads

@@ -15,6 +15,7 @@
 #include "render/color_range.hpp"
 #include "render/colorbar_layout.hpp"
 #include "render/colormap.hpp"
+#include "render/field_sums.hpp"
 #include "render/gl_program.hpp"
 #include "render/text.hpp"
 #include "sph/vorticity.hpp"
@@ -63,6 +64,16 @@ void check_frame(const FrameInput& frame, Quantity quantity) {
                                   " has non-positive mass or density");
     }
   }
+}
+
+/// The accumulation grid's spacing in pixels (RenderSettings::field_subsampling) for a
+/// smoothing length of h_px pixels.
+int field_scale(const RenderSettings& settings, double h_px) {
+  if (settings.field_subsampling != 0) return settings.field_subsampling;
+  for (int scale : {4, 2}) {
+    if (h_px / scale >= min_texels_per_h) return scale;
+  }
+  return 1;
 }
 
 }  // namespace
@@ -129,6 +140,10 @@ std::string check_settings(const RenderSettings& s) {
     return "flow_speed and sound_speed must be finite and >= 0";
   }
   if (s.arrow_cells < 4 || s.arrow_cells > 256) return "arrow_cells must lie in [4, 256]";
+  if (s.field_subsampling != 0 && s.field_subsampling != 1 && s.field_subsampling != 2 &&
+      s.field_subsampling != 4) {
+    return "field_subsampling must be 0 (automatic), 1, 2 or 4";
+  }
   if (!s.colormap.empty()) {
     try {
       find_colormap(s.colormap);
@@ -146,7 +161,7 @@ std::filesystem::path Renderer::find_shader_dir(const RenderSettings& settings) 
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const auto installed = exe.parent_path().parent_path() / "share" / "sph2d" / "shaders";
-    if (std::filesystem::exists(installed / "splat.frag", ec)) return installed;
+    if (std::filesystem::exists(installed / "field_resolve.frag", ec)) return installed;
   }
   return SPH_RENDER_SOURCE_SHADER_DIR;
 }
@@ -155,15 +170,19 @@ struct Renderer::Impl {
   RenderSettings settings;
   const Colormap* colormap = nullptr;
   detail::OwnedContext context;  // drawing goes to FBOs
-  GLuint splat_program = 0, resolve_program = 0, disc_program = 0;
+  GLuint resolve_program = 0, disc_program = 0;
   GLuint vao = 0, point_vao = 0, empty_vao = 0, corner_vbo = 0, instance_vbo = 0;
   GLuint colormap_texture = 0;
-  GLuint accum_texture = 0, accum_fbo = 0, colour_texture = 0, colour_fbo = 0;
+  GLuint accum_texture = 0, colour_texture = 0, colour_fbo = 0;
   // The targets are the field plus a border of margin_px on every side, wide enough to hold
   // the centre of any splat or disc that reaches into the field: GL drops a point sprite
   // whose centre is outside the viewport, and ghost copies have theirs outside the box.
   int field_width = 0, field_height = 0, margin_px = -1;
   int target_width = 0, target_height = 0;
+  // The accumulation target: texel (i, j) holds the sums at the target's pixel coordinate
+  // (scale (i + 1/2), scale (j + 1/2)); one texel beyond the target on each axis for the
+  // bilinear resolve of its last pixels.
+  int accum_scale = 0, accum_width = 0, accum_height = 0;
   float max_point_size = 1.0f;  // GL_POINT_SIZE_RANGE[1]; larger sprites are drawn as quads
   GLint max_texture_size = 0;
   std::optional<std::pair<double, double>> range;
@@ -171,6 +190,7 @@ struct Renderer::Impl {
   std::unique_ptr<detail::TextRasterizer> text;
   std::vector<float> instances;  // scratch: x, y, value, volume or radius
   std::vector<float> wall_instances;
+  std::vector<float> sums;  // the field's sums at the accumulation grid (field_sums.hpp)
   std::vector<unsigned char> readback;
   std::vector<double> derived;  // per-particle values the renderer computes (vorticity)
 
@@ -178,11 +198,11 @@ struct Renderer::Impl {
   ~Impl();
   void create_gl_objects();
   void make_current();
-  void resize_targets(int fw, int fh, int margin);
+  void resize_targets(int fw, int fh, int margin, int scale);
   void set_geometry_uniforms(GLuint program, const FrameInput& frame) const;
   double range_centre() const { return 0.5 * (range->first + range->second); }
   double build_instances(const FrameInput& frame, double pixel_size);
-  void draw_field(const FrameInput& frame, const glm::mat4& projection);
+  void draw_field(const FrameInput& frame);
   void draw_instances(const std::vector<float>& data, bool points);
   void draw_discs(const FrameInput& frame, const std::vector<float>& data,
                   const glm::mat4& projection, double max_radius, bool flat);
@@ -218,7 +238,6 @@ Renderer::Impl::Impl(const RenderSettings& s) : settings(s) {
   context.create();
   make_current();
   const auto dir = Renderer::find_shader_dir(settings);
-  splat_program = detail::link_program(dir, "splat.vert", {"splat.frag"});
   resolve_program =
       detail::link_program(dir, "fullscreen.vert", {"colormap.glsl", "field_resolve.frag"});
   disc_program = detail::link_program(dir, "disc.vert", {"colormap.glsl", "disc.frag"});
@@ -273,13 +292,11 @@ Renderer::Impl::~Impl() {
   (void)context.make_current();
   const GLuint textures[] = {colormap_texture, accum_texture, colour_texture};
   glDeleteTextures(3, textures);
-  const GLuint fbos[] = {accum_fbo, colour_fbo};
-  glDeleteFramebuffers(2, fbos);
+  glDeleteFramebuffers(1, &colour_fbo);
   const GLuint buffers[] = {corner_vbo, instance_vbo};
   glDeleteBuffers(2, buffers);
   const GLuint vaos[] = {vao, point_vao, empty_vao};
   glDeleteVertexArrays(3, vaos);
-  glDeleteProgram(splat_program);
   glDeleteProgram(resolve_program);
   glDeleteProgram(disc_program);
   // `context` is destroyed after this.
@@ -292,40 +309,46 @@ void Renderer::Impl::make_current() {
   }
 }
 
-void Renderer::Impl::resize_targets(int fw, int fh, int margin) {
-  if (fw == field_width && fh == field_height && margin == margin_px) return;
+void Renderer::Impl::resize_targets(int fw, int fh, int margin, int scale) {
+  if (fw == field_width && fh == field_height && margin == margin_px && scale == accum_scale) {
+    return;
+  }
   const int w = fw + 2 * margin, h = fh + 2 * margin;
-  if (w > max_texture_size || h > max_texture_size) {
+  const int aw = (w + scale - 1) / scale + 1, ah = (h + scale - 1) / scale + 1;
+  if (w > max_texture_size || h > max_texture_size || aw > max_texture_size ||
+      ah > max_texture_size) {
     throw std::runtime_error("render target " + std::to_string(w) + "x" + std::to_string(h) +
                              " exceeds GL_MAX_TEXTURE_SIZE (smoothing length too large for "
                              "the frame)");
   }
   const GLuint textures[] = {accum_texture, colour_texture};
   glDeleteTextures(2, textures);
-  const GLuint fbos[] = {accum_fbo, colour_fbo};
-  glDeleteFramebuffers(2, fbos);
-  auto make_target = [w, h](GLenum format, GLenum type, GLenum internal, GLuint& texture,
-                            GLuint& fbo) {
+  glDeleteFramebuffers(1, &colour_fbo);
+  auto make_texture = [](int tw, int th, GLenum format, GLenum type, GLenum internal,
+                         GLuint& texture) {
     glGenTextures(1, &texture);
     glBindTexture(GL_TEXTURE_2D, texture);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal), w, h, 0, format, type, nullptr);
-    glGenFramebuffers(1, &fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw std::runtime_error("render target is incomplete");
-    }
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal), tw, th, 0, format, type, nullptr);
   };
-  // Two float channels: sum V A W and sum V W (RG32F is colour-renderable and blendable in 3.3).
-  make_target(GL_RG, GL_FLOAT, GL_RG32F, accum_texture, accum_fbo);
-  make_target(GL_RGBA, GL_UNSIGNED_BYTE, GL_RGBA8, colour_texture, colour_fbo);
+  // The field's sums (sum V A W, sum V W), computed on the CPU and uploaded every frame.
+  make_texture(aw, ah, GL_RG, GL_FLOAT, GL_RG32F, accum_texture);
+  make_texture(w, h, GL_RGBA, GL_UNSIGNED_BYTE, GL_RGBA8, colour_texture);
+  glGenFramebuffers(1, &colour_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, colour_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour_texture, 0);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("render target is incomplete");
+  }
   field_width = fw;
   field_height = fh;
   margin_px = margin;
   target_width = w;
   target_height = h;
+  accum_scale = scale;
+  accum_width = aw;
+  accum_height = ah;
   detail::check_gl("render targets");
 }
 
@@ -390,33 +413,31 @@ void Renderer::Impl::draw_instances(const std::vector<float>& data, bool points)
   }
 }
 
-void Renderer::Impl::draw_field(const FrameInput& frame, const glm::mat4& projection) {
+void Renderer::Impl::draw_field(const FrameInput& frame) {
   const auto [lo, hi] = *range;
-  // Pass 1: additive splats into the float target.
-  glBindFramebuffer(GL_FRAMEBUFFER, accum_fbo);
-  glViewport(0, 0, target_width, target_height);
-  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  glEnable(GL_BLEND);
-  glBlendEquation(GL_FUNC_ADD);
-  glBlendFunc(GL_ONE, GL_ONE);
-  glUseProgram(splat_program);
-  const double support_px = 2.0 * frame.smoothing_length * field_width / frame.width;
-  const bool points = 2.0 * support_px + 2.0 <= max_point_size;
-  glUniformMatrix4fv(glGetUniformLocation(splat_program, "u_projection"), 1, GL_FALSE,
-                     glm::value_ptr(projection));
-  glUniform1f(glGetUniformLocation(splat_program, "u_support"),
-              static_cast<float>(2.0 * frame.smoothing_length));
-  glUniform1f(glGetUniformLocation(splat_program, "u_support_px"), static_cast<float>(support_px));
-  glUniform1i(glGetUniformLocation(splat_program, "u_points"), points ? 1 : 0);
-  glUniform1f(glGetUniformLocation(splat_program, "u_h"),
-              static_cast<float>(frame.smoothing_length));
-  set_geometry_uniforms(splat_program, frame);
-  draw_instances(instances, points);
-  glDisable(GL_BLEND);
+  // Pass 1: the sums at the accumulation grid's points, texel (i, j) at the target's pixel
+  // coordinate accum_scale (i + 1/2, j + 1/2), the target's pixel (margin, margin) being the
+  // box's corner (0, 0).
+  const double world_per_px_x = frame.width / field_width;
+  const double world_per_px_y = frame.height / field_height;
+  detail::SampleGrid grid;
+  grid.width = accum_width;
+  grid.height = accum_height;
+  grid.step_x = accum_scale * world_per_px_x;
+  grid.step_y = accum_scale * world_per_px_y;
+  grid.x0 = (0.5 * accum_scale - margin_px) * world_per_px_x;
+  grid.y0 = (0.5 * accum_scale - margin_px) * world_per_px_y;
+  detail::accumulate_field_sums(instances, frame.smoothing_length, grid, sums);
+  glBindTexture(GL_TEXTURE_2D, accum_texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, accum_width, accum_height, GL_RG, GL_FLOAT, sums.data());
 
-  // Pass 2: Shepard normalisation and colour map into the 8-bit target.
+  // Pass 2: both sums interpolated at every pixel, Shepard normalisation and colour map
+  // into the 8-bit target.
+  // Only the field's pixels: the margin is never read back (walls' discs drawn there are
+  // cut at the field's edge too).
   glBindFramebuffer(GL_FRAMEBUFFER, colour_fbo);
+  glViewport(margin_px, margin_px, field_width, field_height);
   glUseProgram(resolve_program);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, accum_texture);
@@ -429,6 +450,7 @@ void Renderer::Impl::draw_field(const FrameInput& frame, const glm::mat4& projec
   glUniform1f(glGetUniformLocation(resolve_program, "u_range_max"),
               static_cast<float>(hi - range_centre()));
   glUniform1f(glGetUniformLocation(resolve_program, "u_min_weight"), min_weight);
+  glUniform1f(glGetUniformLocation(resolve_program, "u_scale"), static_cast<float>(accum_scale));
   glUniform3f(glGetUniformLocation(resolve_program, "u_background"), colormap->empty[0] / 255.0f,
               colormap->empty[1] / 255.0f, colormap->empty[2] / 255.0f);
   glBindVertexArray(empty_vao);
@@ -526,7 +548,10 @@ Image Renderer::render(const FrameInput& given) {
   const double max_radius = s.build_instances(frame, pixel_size);
   const double reach =
       std::max(s.settings.mode == Mode::field ? 2.0 * frame.smoothing_length : 0.0, max_radius);
-  s.resize_targets(field.width, field.height, static_cast<int>(std::ceil(reach / pixel_size)) + 2);
+  s.resize_targets(field.width, field.height, static_cast<int>(std::ceil(reach / pixel_size)) + 2,
+                   s.settings.mode == Mode::field
+                       ? field_scale(s.settings, frame.smoothing_length / pixel_size)
+                       : 1);
 
   // Box [0, W] x [0, H] onto the field's pixels, plus the margin on every side.
   const double mx = s.margin_px * frame.width / field.width;
@@ -535,7 +560,7 @@ Image Renderer::render(const FrameInput& given) {
       glm::ortho(static_cast<float>(-mx), static_cast<float>(frame.width + mx),
                  static_cast<float>(-my), static_cast<float>(frame.height + my));
   if (s.settings.mode == Mode::field) {
-    s.draw_field(frame, projection);
+    s.draw_field(frame);
   } else {
     glBindFramebuffer(GL_FRAMEBUFFER, s.colour_fbo);
     glViewport(0, 0, s.target_width, s.target_height);

@@ -26,7 +26,8 @@ inline constexpr Rgb8 wall_rgb{128, 128, 128};
 /// What is drawn.
 enum class Mode {
   /// The SPH interpolant A(x) = sum_j (m_j/rho_j) A_j W(|x - x_j|, h) / sum_j (m_j/rho_j) W
-  /// (Shepard-normalised) at every pixel centre; pixels with no particle within 2h are
+  /// (Shepard-normalised) at every pixel centre (from sums sampled on a grid up to 4 times
+  /// coarser, RenderSettings::field_subsampling); pixels with no particle within 2h are
   /// background.
   field,
   /// Every particle as a disc of area m/rho (radius 0.5 sqrt(m/rho), at least 0.75 px) in
@@ -54,6 +55,10 @@ std::string_view to_string(Quantity quantity);
 std::optional<Mode> parse_mode(std::string_view name);
 std::optional<Quantity> parse_quantity(std::string_view name);
 
+/// Samples per smoothing length below which RenderSettings::field_subsampling = 0 does not
+/// coarsen the field's accumulation grid.
+inline constexpr double min_texels_per_h = 4.0;
+
 /// Bounds of RenderSettings::width and height [pixels].
 inline constexpr int min_frame_size = 64;
 inline constexpr int max_frame_size = 8192;
@@ -64,6 +69,13 @@ struct RenderSettings {
   int height = 512;  ///< whole frame [pixels], even, in [64, 8192]
   Mode mode = Mode::field;
   Quantity quantity = Quantity::density;
+  /// The field mode's sums are accumulated on a grid `field_subsampling` times coarser than
+  /// the pixels and resolved at every pixel by bilinear interpolation of both sums (then
+  /// Shepard-divided): 1 samples every pixel centre; 0 (the default) takes the coarsest of
+  /// 1, 2 and 4 that keeps at least min_texels_per_h samples per smoothing length, where the
+  /// interpolant is smooth enough that the difference is below the 8-bit colour step
+  /// (tests/renderer_test.cpp measures it). 2 or 4 force that factor.
+  int field_subsampling = 0;
   /// Colour map name (see colormap_names()); empty: "coolwarm" (diverging) for density
   /// (centred on rest_density) and vorticity (centred on 0), "viridis" for everything else.
   std::string colormap;
@@ -107,9 +119,9 @@ struct RenderSettings {
 /// frame size (even, in [min_frame_size, max_frame_size]), the mode and quantity (known
 /// enumerators), the range (finite ends and span, min < max, when has_range), rest_density
 /// (positive, finite), the range centre (NaN or finite), the flow scales (finite, >= 0),
-/// arrow_cells and the colour map's name (empty or known). Needs no GL context, so a
-/// caller can refuse bad settings before it creates anything; Renderer's constructor throws
-/// this message as std::invalid_argument.
+/// arrow_cells, field_subsampling (0, 1, 2 or 4) and the colour map's name (empty or known). Needs
+/// no GL context, so a caller can refuse bad settings before it creates anything; Renderer's
+/// constructor throws this message as std::invalid_argument.
 std::string check_settings(const RenderSettings& settings);
 
 /// One frame's input. The particles are only read during render().
@@ -135,9 +147,9 @@ struct PixelRect {
 
 /// Renders frames of a fixed size and style. Owns an OSMesa core-profile GL 3.3 context
 /// (no window system). Not thread-safe; one thread renders. The output is deterministic:
-/// the same input gives the same bytes on the same machine and Mesa build (llvmpipe blends
-/// the splats of a pixel in submission order whatever its thread count; LP_NUM_THREADS
-/// need not be set).
+/// the same input gives the same bytes on the same machine and Mesa build (the field's sums
+/// are added on the CPU in particle order, and llvmpipe draws the discs of a pixel in
+/// submission order whatever its thread count; LP_NUM_THREADS need not be set).
 class Renderer {
  public:
   /// Creates the GL context and compiles the shaders. Throws std::invalid_argument for bad
