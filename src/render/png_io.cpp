@@ -53,7 +53,7 @@ std::string encode(std::FILE* file, const Image& image, int compression_level) {
   }
   png_init_io(png, file);
   png_set_compression_level(png, compression_level);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);  // see default_png_compression
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);  // see default_png_compression
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

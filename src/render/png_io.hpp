@@ -8,11 +8,13 @@
 
 namespace sph::render {
 
-/// zlib level of write_png: 1 = fastest .. 9 = smallest. Frames are written unfiltered
-/// (PNG filter "none"): 8-bit colour-mapped fields repeat byte patterns that deflate finds
-/// directly, and on 1024^2 frames "none" at level 6 was both the smallest and among the
-/// fastest of the filter/level pairs tried (bench/render_bench measures them).
-inline constexpr int default_png_compression = 6;
+/// zlib level of write_png: 1 = fastest .. 9 = smallest. Frames are written with the PNG
+/// filter "up" (each row less the row above) at level 1. On a default-scene 512^2 speed
+/// frame (bench/png-cost.py, AMD EPYC): 4.8 ms and 143 KiB, against 10.9 ms and 114 KiB
+/// for "none" at level 6 (the earlier choice) and 4.2 ms and 165 KiB for "none" at level 1;
+/// "up" and "sub" at level 6 are the smallest (100 KiB) but take 28-31 ms. The encoder runs
+/// beside the simulation, so its CPU time is what a frame costs the run.
+inline constexpr int default_png_compression = 1;
 
 /// Writes `image` as an 8-bit RGB PNG. The bytes go to a temporary file in the same folder
 /// (`.<name>.tmp-<pid>-<n>`) that is renamed onto `path` once complete, so a reader never
