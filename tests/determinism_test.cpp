@@ -1,6 +1,7 @@
 // Results are bit-identical for any thread count (pair loops are gathers).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "core_fixtures.hpp"
@@ -44,6 +45,36 @@ TEST(Determinism, SameBitsOnOneTwoAndThreeThreads) {
       }
     }
   }
+}
+
+// sph-render lends a core to its frames by running some steps on fewer threads
+// (Simulation::set_active_threads). Changing the count from step to step, with shifting and
+// artificial viscosity on, gives the bits of a 1-thread run; the count is clamped to the run's.
+TEST(Determinism, ThreadCountMayChangeBetweenSteps) {
+  auto run_switching = [](bool switching) {
+    testing::State s = testing::lattice_state(1.0, 1.0, 0.02, testing::several_modes, 0.15);
+    s.params.threads = switching ? 3 : 1;
+    s.params.min_particles_per_thread = 1;
+    s.params.fluid.viscosity.alpha = 0.5;
+    s.params.shifting.coefficient = 4.0;
+    Simulation sim(s.params, s.particles);
+    const int counts[] = {1, 3, 2, 0, 7};
+    for (int k = 0; k < 30; ++k) {
+      if (switching) {
+        sim.set_active_threads(counts[k % 5]);
+        EXPECT_EQ(sim.active_threads(), std::clamp(counts[k % 5] <= 0 ? 3 : counts[k % 5], 1, 3));
+        EXPECT_EQ(sim.threads(), 3);
+      }
+      EXPECT_EQ(sim.step(), StepStatus::ok);
+    }
+    return sim.particles();
+  };
+  const Particles one = run_switching(false), switched = run_switching(true);
+  EXPECT_TRUE(same_bits(one.x, switched.x));
+  EXPECT_TRUE(same_bits(one.y, switched.y));
+  EXPECT_TRUE(same_bits(one.vx, switched.vx));
+  EXPECT_TRUE(same_bits(one.vy, switched.vy));
+  EXPECT_TRUE(same_bits(one.density, switched.density));
 }
 
 // A run uses at most one thread per min_particles_per_thread particles (at least one), so

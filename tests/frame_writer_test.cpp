@@ -26,10 +26,12 @@ TEST(FrameWriter, WritesEveryFrameInOrderWithBoundedQueue) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   FrameWriter writer(2);
+  EXPECT_TRUE(writer.idle());
   for (int k = 0; k < 12; ++k) {
     writer.submit(Image(24, 16, static_cast<std::uint8_t>(10 * k), 7, 9), dir / frame_name(k));
   }
   writer.finish();
+  EXPECT_TRUE(writer.idle());
   EXPECT_EQ(writer.written(), 12u);
   EXPECT_EQ(writer.error(), "");
   for (int k = 0; k < 12; ++k) {

@@ -197,6 +197,15 @@ void FrameOutput::throw_if_failed() const {
   if (!failure.empty()) throw sph::io::IoError(dir_, failure);
 }
 
+bool FrameOutput::in_flight() const {
+  {
+    std::lock_guard lock(mutex_);
+    if (!queue_.empty() || busy_) return true;
+  }
+  // writer_ is replaced only by drain(), on this (the simulation's) thread.
+  return !writer_->idle();
+}
+
 void FrameOutput::maybe_render(const sph::Simulation& sim) {
   if (!schedule_->due(sim.time())) return;
   schedule_->advance_past(sim.time());  // a long step skips frames

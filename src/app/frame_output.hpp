@@ -71,6 +71,9 @@ class FrameOutput {
   /// Draws and writes what is queued and stops both threads; throws IoError if a frame
   /// failed.
   void finish();
+  /// Whether a frame is queued, being drawn or being written: the render and writer threads
+  /// then want CPU time (the run lends them a core, run.cpp).
+  bool in_flight() const;
   /// Frames queued so far (after drain() or finish(): written).
   std::int64_t frames() const { return frames_; }
 

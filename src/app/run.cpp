@@ -92,6 +92,17 @@ int capped_threads(int requested) {
   return cores > 0 ? std::min(requested, static_cast<int>(cores)) : requested;
 }
 
+/// The simulation's threads while a frame is drawn or written: one core fewer than the
+/// machine has when the run's threads would otherwise take them all, so that the render
+/// and writer threads (and llvmpipe's) get a core of their own instead of preempting one
+/// thread of a team that then waits for it at every barrier (docs/performance/notes.md,
+/// "Frames"); 0 (all of them) when a core is free anyway.
+int threads_while_drawing(int run_threads) {
+  const auto cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cores <= 0 || run_threads < cores) return 0;
+  return std::max(1, cores - 1);
+}
+
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -315,7 +326,11 @@ bool Run::step_loop() {
     return sim.time() >= t_end * (1.0 - 1e-12);
   };
   bool diverged = false;
+  const int drawing_threads = threads_while_drawing(sim.threads());
   while (!finished() && interrupt_signal() == 0) {
+    if (frames_ && drawing_threads > 0) {
+      sim.set_active_threads(frames_->in_flight() ? drawing_threads : 0);
+    }
     if (sim.step() != sph::StepStatus::ok) {
       diverged = true;
       break;

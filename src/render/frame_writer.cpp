@@ -44,6 +44,11 @@ std::size_t FrameWriter::written() const {
   return written_;
 }
 
+bool FrameWriter::idle() const {
+  std::lock_guard lock(mutex_);
+  return queue_.empty() && !writing_;
+}
+
 std::string FrameWriter::error() const {
   std::lock_guard lock(mutex_);
   return error_;
@@ -56,6 +61,7 @@ void FrameWriter::run() {
     if (queue_.empty()) return;  // stopping and drained
     auto [image, path] = std::move(queue_.front());
     queue_.pop_front();
+    writing_ = true;
     lock.unlock();
     not_full_.notify_one();
     std::string failure;
@@ -65,6 +71,7 @@ void FrameWriter::run() {
       failure = e.what();
     }
     lock.lock();
+    writing_ = false;
     if (failure.empty()) {
       ++written_;
     } else if (error_.empty()) {

@@ -38,6 +38,8 @@ class FrameWriter {
 
   /// Frames written so far.
   std::size_t written() const;
+  /// Whether nothing is queued or being written.
+  bool idle() const;
   /// The first error message, or "" if none.
   std::string error() const;
 
@@ -53,6 +55,7 @@ class FrameWriter {
   std::size_t written_ = 0;
   std::string error_;
   bool stopping_ = false;
+  bool writing_ = false;  ///< run() is encoding a frame (without the lock)
   std::thread thread_;
 };
 

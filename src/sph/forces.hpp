@@ -110,6 +110,8 @@ class ForceEvaluator {
   double external_sweep(Particles& particles, const NeighborGrid& grid);
 
   const ForceModel& model() const { return model_; }
+  /// The OpenMP threads of the following evaluations (ForceModel::threads).
+  void set_threads(int threads) { model_.threads = threads; }
 
  private:
   ForceModel model_;

@@ -57,6 +57,9 @@ class ParticleShifter {
   void apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid, double dt,
              double* extra_vx = nullptr, double* extra_vy = nullptr);
 
+  /// The OpenMP threads of the following apply() calls (the same bits for any count).
+  void set_threads(int threads) { threads_ = threads; }
+
   /// The displacement of the last apply(), by particle index [length].
   const std::vector<double>& shift_x() const { return shift_x_; }
   const std::vector<double>& shift_y() const { return shift_y_; }

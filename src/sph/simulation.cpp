@@ -78,7 +78,9 @@ void check_state(const SimulationState& s) {
 struct Simulation::Impl {
   SimulationParams params;
   SimulationState state;  ///< everything carried from step to step (the particles first)
-  int threads;  ///< every parallel loop's thread count: threads_for(params, state.particles.size())
+  /// The run's thread count, threads_for(params, state.particles.size()).
+  int max_threads;
+  int threads;  ///< every parallel loop's thread count: max_threads or fewer (set_active_threads)
   ForceModel model;
   ForceEvaluator evaluator;
   NeighborGrid grid;
@@ -96,7 +98,8 @@ struct Simulation::Impl {
   Impl(const SimulationParams& p, SimulationState initial, Bare)
       : params(p),
         state(std::move(initial)),
-        threads(threads_for(p, state.particles.size())),
+        max_threads(threads_for(p, state.particles.size())),
+        threads(max_threads),
         model(force_model(p, threads)),
         evaluator(model),
         grid(p.domain, CubicSpline(p.smoothing_length).support_radius()),
@@ -616,6 +619,18 @@ const std::string& Simulation::divergence_reason() const {
 }
 
 int Simulation::threads() const {
+  return impl_->max_threads;
+}
+
+void Simulation::set_active_threads(int n) {
+  Impl& s = *impl_;
+  s.threads = n <= 0 ? s.max_threads : std::min(n, s.max_threads);
+  s.model.threads = s.threads;
+  s.evaluator.set_threads(s.threads);
+  s.shifter.set_threads(s.threads);
+}
+
+int Simulation::active_threads() const {
   return impl_->threads;
 }
 

@@ -81,6 +81,13 @@ class Simulation {
   /// The threads the run uses: SimulationParams::threads, at most one per
   /// SimulationParams::min_particles_per_thread particles.
   int threads() const;
+  /// Runs the following steps on min(n, threads()) threads, at least 1 (n <= 0: threads()),
+  /// until called again. The results are bit-identical for any count (determinism_test), so
+  /// a caller may lend cores to other work for a while (sph-render does while it draws a
+  /// frame).
+  void set_active_threads(int n);
+  /// The threads the next step runs on.
+  int active_threads() const;
   ActiveTerms active_terms() const;
   /// The current diagnostics row.
   Diagnostics diagnostics() const;
