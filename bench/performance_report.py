@@ -9,6 +9,10 @@ included at the end.
 
 Usage: bench/performance_report.py --end-to-end FILE.csv [--parts FILE.csv]
                                    [--peer FILE.csv] [--out-dir docs] [--command TEXT]
+       bench/performance_report.py --notes-only [--out-dir docs]
+  --notes-only  replace only the notes at the end of OUT_DIR/PERFORMANCE.md with
+                docs/performance/notes.md, leaving the generated part (its machine, date,
+                commit and every measured figure) as the benchmark run wrote it
 """
 
 import argparse
@@ -92,7 +96,31 @@ def commit():
     return r.stdout.strip() or "unknown"
 
 
+NOTES_HEADING = "## Notes (hand-written; `docs/performance/notes.md`)"
+
+
+def replace_notes(out_dir):
+    """The --notes-only mode: the generated part kept, the notes taken from the tree."""
+    path = os.path.join(out_dir, "PERFORMANCE.md")
+    with open(path) as f:
+        text = f.read()
+    cut = text.find(NOTES_HEADING)
+    if cut < 0:
+        sys.exit("performance_report: %s has no '%s' to replace" % (path, NOTES_HEADING))
+    with open(os.path.join(ROOT, "docs", "performance", "notes.md")) as f:
+        notes = f.read().rstrip()
+    with open(path, "w") as f:
+        f.write(text[:cut] + notes + "\n")
+    print("performance_report: replaced the notes of %s" % path)
+
+
 def main():
+    if "--notes-only" in sys.argv[1:]:
+        ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+        ap.add_argument("--notes-only", action="store_true")
+        ap.add_argument("--out-dir", default=os.path.join(ROOT, "docs"))
+        replace_notes(ap.parse_args().out_dir)
+        return
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--end-to-end", required=True)
     ap.add_argument("--parts")
