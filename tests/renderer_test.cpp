@@ -61,6 +61,18 @@ std::size_t distinct_colours(const Image& image) {
   return colours.size();
 }
 
+/// Custom values over the colour range [0, 1], the field alone (no colour bar, no time).
+RenderSettings bare_custom_settings() {
+  RenderSettings s;
+  s.quantity = Quantity::custom;
+  s.has_range = true;
+  s.range_min = 0.0;
+  s.range_max = 1.0;
+  s.draw_colorbar = false;
+  s.draw_time = false;
+  return s;
+}
+
 // Oracle: A_j = x_j on a uniform lattice. Away from the open x edges (farther than 2h, so
 // every kernel is complete) the Shepard interpolant of a linear field on a symmetric lattice
 // equals x to within 1e-3 of the box (measured error < 1e-4, it is second order in dx/h), so
@@ -148,15 +160,9 @@ void expect_no_seams(int nx, int ny, int frame_width, int frame_height, const st
   std::vector<double> a(l.particles.size());
   for (double& v : a)
     v = uniform(rng);
-  RenderSettings s;
+  RenderSettings s = bare_custom_settings();
   s.width = frame_width;
   s.height = frame_height;
-  s.quantity = Quantity::custom;
-  s.has_range = true;
-  s.range_min = 0.0;
-  s.range_max = 1.0;
-  s.draw_colorbar = false;
-  s.draw_time = false;
   auto render_shifted = [&](bool periodic) {
     Renderer r(s);
     const Image first = r.render(input_of(l, a, periodic));
@@ -464,13 +470,7 @@ TEST(Renderer, CoarseSumsGiveTheSamePictureAsSumsAtEveryPixel) {
   };
   for (const Case& c : {Case{"smooth", &smooth, 2.0, 0.5}, Case{"random", &random, 4.0, 0.7}}) {
     SCOPED_TRACE(c.name);
-    RenderSettings s;
-    s.quantity = Quantity::custom;
-    s.has_range = true;
-    s.range_min = 0.0;
-    s.range_max = 1.0;
-    s.draw_colorbar = false;
-    s.draw_time = false;
+    RenderSettings s = bare_custom_settings();
     s.field_subsampling = 1;
     Renderer every_pixel(s);
     const Image exact = every_pixel.render(input_of(l, *c.values));
