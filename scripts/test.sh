@@ -3,7 +3,7 @@
 # the tests (warnings as errors), checks formatting, and runs the whole test suite three
 # ways: the release build; the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (+ LeakSanitizer; the `sanitize` preset's build, in build-sanitize); and a minute of the
-# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 minutes on 2 cores (19 min 40 s on a fresh clone here, Intel Xeon).
+# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 minutes on 2 cores (19 min 40 s on a fresh clone on an Intel Xeon; 22 min 18 s on an AMD EPYC, Zen 5, with a niced LAMMPS build beside it for its first ten minutes).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
