@@ -23,49 +23,6 @@ sph::FluidParams fluid(sph::EquationOfState eos, double rho0, double c, double g
   return f;
 }
 
-// A flow at Mach M = U/c compresses the fluid by about M: isothermal (S-15) with c = 10,
-// rho0 = 1, U = 1 gives density [0.9, 1.1] and pressure c^2 rho over it, [90, 110], to
-// round-off (the arithmetic is rho0 (1 -/+ M), then p of each end).
-TEST(PhysicalColorRange, DensityAndPressureFromTheMachNumber) {
-  const auto f = fluid(sph::EquationOfState::isothermal, 1.0, 10.0, 1.0);
-  const auto density = physical_color_range(Quantity::density, f, 1.0);
-  ASSERT_TRUE(density);
-  EXPECT_NEAR(density->first, 0.9, 1e-15);
-  EXPECT_NEAR(density->second, 1.1, 1e-15);
-  const auto pressure = physical_color_range(Quantity::pressure, f, 1.0);
-  ASSERT_TRUE(pressure);
-  EXPECT_NEAR(pressure->first, 90.0, 1e-12);
-  EXPECT_NEAR(pressure->second, 110.0, 1e-12);
-}
-
-// The Tait EOS (S-16), rho0 = 1000, c0 = 20, gamma = 7, U = 0.2: M = 0.01, density
-// [990, 1010], pressure p0 ((rho/rho0)^7 - 1) with p0 = rho0 c0^2 / 7, negative below rho0.
-TEST(PhysicalColorRange, TaitPressureAtTheCompressedEnds) {
-  const auto f = fluid(sph::EquationOfState::tait, 1000.0, 20.0, 7.0);
-  const auto range = physical_color_range(Quantity::pressure, f, 0.2);
-  ASSERT_TRUE(range);
-  const double p0 = 1000.0 * 400.0 / 7.0;
-  EXPECT_NEAR(range->first, p0 * (std::pow(0.99, 7.0) - 1.0), 1e-9 * p0);
-  EXPECT_NEAR(range->second, p0 * (std::pow(1.01, 7.0) - 1.0), 1e-9 * p0);
-  EXPECT_LT(range->first, 0.0);
-}
-
-// A fluid at rest still gets a range: at least 1e-3 of rho0 either side.
-TEST(PhysicalColorRange, AtRestTheHalfWidthIsOneThousandth) {
-  const auto f = fluid(sph::EquationOfState::isothermal, 2.0, 10.0, 1.0);
-  const auto range = physical_color_range(Quantity::density, f, 0.0);
-  ASSERT_TRUE(range);
-  EXPECT_DOUBLE_EQ(range->first, 2.0 * (1.0 - 1e-3));
-  EXPECT_DOUBLE_EQ(range->second, 2.0 * (1.0 + 1e-3));
-}
-
-// Speed (and a custom quantity) have no physical range: the first frame gives it.
-TEST(PhysicalColorRange, SpeedHasNone) {
-  const auto f = fluid(sph::EquationOfState::isothermal, 1.0, 10.0, 1.0);
-  EXPECT_FALSE(physical_color_range(Quantity::speed, f, 1.0));
-  EXPECT_FALSE(physical_color_range(Quantity::custom, f, 1.0));
-}
-
 // Diverging density maps are centred on rho0, the half width rounded up to two significant
 // digits: values in [0.9923, 1.0061] about rho0 = 1 give 1 -/+ 0.0077.
 TEST(RoundedColorRange, DivergingDensityIsSymmetricAboutRestDensity) {

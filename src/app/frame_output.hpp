@@ -27,9 +27,6 @@
 
 namespace sph::app {
 
-/// The default colour range of density and pressure, fixed for the run (see the .cpp).
-std::pair<double, double> physical_range(const sph::scene::Scene& scene, double max_speed);
-
 /// The renderer's settings for `scene`. Throws UsageError naming the scene file and key for
 /// an unknown output.mode, output.color or output.colormap: called before the output
 /// folder is touched, so such a scene changes nothing.

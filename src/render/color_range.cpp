@@ -25,19 +25,6 @@ std::pair<double, double> widened(double lo) {
 
 }  // namespace
 
-std::optional<std::pair<double, double>> physical_color_range(Quantity quantity,
-                                                              const sph::FluidParams& fluid,
-                                                              double initial_max_speed) {
-  if (quantity != Quantity::density && quantity != Quantity::pressure) return std::nullopt;
-  const sph::EquationOfStateModel eos(fluid);
-  const double rho0 = fluid.rest_density;
-  const double mach = initial_max_speed / std::sqrt(eos.sound_speed_squared(rho0));
-  const double half_width = std::max(mach, 1e-3);
-  const double low = rho0 * (1.0 - half_width), high = rho0 * (1.0 + half_width);
-  if (quantity == Quantity::pressure) return std::pair{eos.pressure(low), eos.pressure(high)};
-  return std::pair{low, high};
-}
-
 void set_flow_scales(RenderSettings& settings, const sph::FluidParams& fluid,
                      const sph::Domain& domain, double initial_max_speed, double wall_speed) {
   const sph::EquationOfStateModel eos(fluid);

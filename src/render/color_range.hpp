@@ -6,7 +6,6 @@
 /// run, so frames compare. An explicit [lo, hi] is used as it is.
 
 #include <cstddef>
-#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -16,14 +15,6 @@
 #include "sph/config.hpp"
 
 namespace sph::render {
-
-/// The range a run's frames use when the scene gives none, from the physics: a flow of
-/// Mach number M = initial_max_speed / c(rho0) compresses the fluid by about M, so density
-/// spans rho0 (1 -/+ max(M, 1e-3)) and pressure p(rho) over those densities [the quantity's
-/// unit]. std::nullopt for speed (its range comes from the first frame, as for custom).
-std::optional<std::pair<double, double>> physical_color_range(Quantity quantity,
-                                                              const sph::FluidParams& fluid,
-                                                              double initial_max_speed);
 
 /// A_i, the value drawn for particle i of the frame: density, |v|, pressure, id, or the
 /// frame's custom value (vorticity and custom).
