@@ -102,6 +102,9 @@ NOTES_HEADING = "## Notes (hand-written; `docs/performance/notes.md`)"
 def replace_notes(out_dir):
     """The --notes-only mode: the generated part kept, the notes taken from the tree."""
     path = os.path.join(out_dir, "PERFORMANCE.md")
+    if not os.path.isfile(path):
+        sys.exit("performance_report: no %s to replace the notes of (run bench/performance.sh "
+                 "first)" % path)
     with open(path) as f:
         text = f.read()
     cut = text.find(NOTES_HEADING)

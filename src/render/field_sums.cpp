@@ -6,19 +6,20 @@
 
 namespace sph::render::detail {
 
-void accumulate_field_sums(std::span<const float> splats, double h, const SampleGrid& grid,
-                           std::vector<float>& sums) {
+const std::vector<float>& FieldSums::accumulate(std::span<const float> splats, double h,
+                                                const SampleGrid& grid) {
   const auto w = static_cast<std::size_t>(std::max(grid.width, 0));
   const auto rows = static_cast<std::size_t>(std::max(grid.height, 0));
-  // Planar while adding (the row loop then vectorises), interleaved at the end.
-  std::vector<float> value_sum(w * rows, 0.0f), weight_sum(w * rows, 0.0f);
+  value_.assign(w * rows, 0.0f);
+  weight_.assign(w * rows, 0.0f);
   const float inv_h = static_cast<float>(1.0 / h);
   // W = sigma / h^2 f(q) (METHOD.md "Kernel").
   const float norm = static_cast<float>(10.0 / (7.0 * 3.14159265358979323846) / (h * h));
   const double support = 2.0 * h;
-  std::vector<float> xs(w);
+  x_.resize(w);
   for (std::size_t i = 0; i < w; ++i)
-    xs[i] = static_cast<float>(grid.x0 + static_cast<double>(i) * grid.step_x);
+    x_[i] = static_cast<float>(grid.x0 + static_cast<double>(i) * grid.step_x);
+  const float* xs = x_.data();
   for (std::size_t k = 0; k + 3 < splats.size(); k += 4) {
     const float px = splats[k], py = splats[k + 1], a = splats[k + 2], v = splats[k + 3];
     // The points within 2h of the splat along each axis, clamped to the grid.
@@ -37,8 +38,8 @@ void accumulate_field_sums(std::span<const float> splats, double h, const Sample
     const float vn = v * norm;  // V sigma / h^2, as the GL splats had it
     for (std::size_t j = j0; j <= j1; ++j) {
       const float dy = static_cast<float>(grid.y0 + static_cast<double>(j) * grid.step_y) - py;
-      float* vs = value_sum.data() + j * w;
-      float* ws = weight_sum.data() + j * w;
+      float* vs = value_.data() + j * w;
+      float* ws = weight_.data() + j * w;
       for (std::size_t i = i0; i <= i1; ++i) {
         const float dx = xs[i] - px;
         const float q = std::sqrt(dx * dx + dy * dy) * inv_h;
@@ -54,11 +55,12 @@ void accumulate_field_sums(std::span<const float> splats, double h, const Sample
       }
     }
   }
-  sums.resize(2 * w * rows);
+  interleaved_.resize(2 * w * rows);
   for (std::size_t p = 0; p < w * rows; ++p) {
-    sums[2 * p] = value_sum[p];
-    sums[2 * p + 1] = weight_sum[p];
+    interleaved_[2 * p] = value_[p];
+    interleaved_[2 * p + 1] = weight_[p];
   }
+  return interleaved_;
 }
 
 }  // namespace sph::render::detail

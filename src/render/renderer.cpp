@@ -174,14 +174,14 @@ struct Renderer::Impl {
   GLuint vao = 0, point_vao = 0, empty_vao = 0, corner_vbo = 0, instance_vbo = 0;
   GLuint colormap_texture = 0;
   GLuint accum_texture = 0, colour_texture = 0, colour_fbo = 0;
-  // The targets are the field plus a border of margin_px on every side, wide enough to hold
-  // the centre of any splat or disc that reaches into the field: GL drops a point sprite
-  // whose centre is outside the viewport, and ghost copies have theirs outside the box.
+  // The colour target is the field plus a border of margin_px on every side, wide enough to
+  // hold the centre of any disc that reaches into the field: GL drops a point sprite whose
+  // centre is outside the viewport, and ghost copies have theirs outside the box.
   int field_width = 0, field_height = 0, margin_px = -1;
   int target_width = 0, target_height = 0;
-  // The accumulation target: texel (i, j) holds the sums at the target's pixel coordinate
-  // (scale (i + 1/2), scale (j + 1/2)); one texel beyond the target on each axis for the
-  // bilinear resolve of its last pixels.
+  // The field's sums: texel (i, j) holds them at the field's pixel coordinate
+  // (scale (i - 1/2), scale (j - 1/2)), so the grid is anchored to the box whatever the
+  // margin, with one texel beyond the field on every side for the bilinear resolve.
   int accum_scale = 0, accum_width = 0, accum_height = 0;
   float max_point_size = 1.0f;  // GL_POINT_SIZE_RANGE[1]; larger sprites are drawn as quads
   GLint max_texture_size = 0;
@@ -190,7 +190,7 @@ struct Renderer::Impl {
   std::unique_ptr<detail::TextRasterizer> text;
   std::vector<float> instances;  // scratch: x, y, value, volume or radius
   std::vector<float> wall_instances;
-  std::vector<float> sums;  // the field's sums at the accumulation grid (field_sums.hpp)
+  detail::FieldSums sums;  // the field's sums on the CPU, buffers kept between frames
   std::vector<unsigned char> readback;
   std::vector<double> derived;  // per-particle values the renderer computes (vorticity)
 
@@ -314,11 +314,11 @@ void Renderer::Impl::resize_targets(int fw, int fh, int margin, int scale) {
     return;
   }
   const int w = fw + 2 * margin, h = fh + 2 * margin;
-  const int aw = (w + scale - 1) / scale + 1, ah = (h + scale - 1) / scale + 1;
+  const int aw = (fw + scale - 1) / scale + 2, ah = (fh + scale - 1) / scale + 2;
   if (w > max_texture_size || h > max_texture_size || aw > max_texture_size ||
       ah > max_texture_size) {
     throw std::runtime_error("render target " + std::to_string(w) + "x" + std::to_string(h) +
-                             " exceeds GL_MAX_TEXTURE_SIZE (smoothing length too large for "
+                             " exceeds GL_MAX_TEXTURE_SIZE (particle discs too large for "
                              "the frame)");
   }
   const GLuint textures[] = {accum_texture, colour_texture};
@@ -415,9 +415,9 @@ void Renderer::Impl::draw_instances(const std::vector<float>& data, bool points)
 
 void Renderer::Impl::draw_field(const FrameInput& frame) {
   const auto [lo, hi] = *range;
-  // Pass 1: the sums at the accumulation grid's points, texel (i, j) at the target's pixel
-  // coordinate accum_scale (i + 1/2, j + 1/2), the target's pixel (margin, margin) being the
-  // box's corner (0, 0).
+  // Pass 1: the sums at the accumulation grid's points, texel (i, j) at the field's pixel
+  // coordinate accum_scale (i - 1/2, j - 1/2), pixel coordinate (0, 0) being the box's
+  // corner.
   const double world_per_px_x = frame.width / field_width;
   const double world_per_px_y = frame.height / field_height;
   detail::SampleGrid grid;
@@ -425,12 +425,13 @@ void Renderer::Impl::draw_field(const FrameInput& frame) {
   grid.height = accum_height;
   grid.step_x = accum_scale * world_per_px_x;
   grid.step_y = accum_scale * world_per_px_y;
-  grid.x0 = (0.5 * accum_scale - margin_px) * world_per_px_x;
-  grid.y0 = (0.5 * accum_scale - margin_px) * world_per_px_y;
-  detail::accumulate_field_sums(instances, frame.smoothing_length, grid, sums);
+  grid.x0 = -0.5 * grid.step_x;
+  grid.y0 = -0.5 * grid.step_y;
+  const std::vector<float>& field_sums = sums.accumulate(instances, frame.smoothing_length, grid);
   glBindTexture(GL_TEXTURE_2D, accum_texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, accum_width, accum_height, GL_RG, GL_FLOAT, sums.data());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, accum_width, accum_height, GL_RG, GL_FLOAT,
+                  field_sums.data());
 
   // Pass 2: both sums interpolated at every pixel, Shepard normalisation and colour map
   // into the 8-bit target.
@@ -451,6 +452,7 @@ void Renderer::Impl::draw_field(const FrameInput& frame) {
               static_cast<float>(hi - range_centre()));
   glUniform1f(glGetUniformLocation(resolve_program, "u_min_weight"), min_weight);
   glUniform1f(glGetUniformLocation(resolve_program, "u_scale"), static_cast<float>(accum_scale));
+  glUniform1f(glGetUniformLocation(resolve_program, "u_margin_px"), static_cast<float>(margin_px));
   glUniform3f(glGetUniformLocation(resolve_program, "u_background"), colormap->empty[0] / 255.0f,
               colormap->empty[1] / 255.0f, colormap->empty[2] / 255.0f);
   glBindVertexArray(empty_vao);
@@ -546,8 +548,9 @@ Image Renderer::render(const FrameInput& given) {
   const PixelRect& field = s.layout->field;
   const double pixel_size = frame.width / field.width;  // [length/pixel]
   const double max_radius = s.build_instances(frame, pixel_size);
-  const double reach =
-      std::max(s.settings.mode == Mode::field ? 2.0 * frame.smoothing_length : 0.0, max_radius);
+  // The border holds the discs' centres (walls in field mode); the field's sums have their
+  // own grid.
+  const double reach = max_radius;
   s.resize_targets(field.width, field.height, static_cast<int>(std::ceil(reach / pixel_size)) + 2,
                    s.settings.mode == Mode::field
                        ? field_scale(s.settings, frame.smoothing_length / pixel_size)
