@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "scene/scene.hpp"
 #include "sph/simulation.hpp"
@@ -12,13 +13,15 @@
 namespace sph::bench {
 
 /// The shipped scene `file` (in assets/scenes) with the spacing set for about `particles`
-/// particles in its unit box.
-inline sph::scene::Scene resized_scene(const char* file, long particles, int threads) {
+/// particles in its unit box, and the --set overrides `more` ("key=value").
+inline sph::scene::Scene resized_scene(const char* file, long particles, int threads,
+                                       std::vector<std::string> more = {}) {
   const double spacing = 1.0 / std::round(std::sqrt(static_cast<double>(particles)));
   char set[64];
   std::snprintf(set, sizeof set, "particles.spacing=%.17g", spacing);
+  more.insert(more.begin(), set);
   sph::scene::Scene scene =
-      sph::scene::load_scene(std::string(SPH_SOURCE_DIR) + "/assets/scenes/" + file, {set});
+      sph::scene::load_scene(std::string(SPH_SOURCE_DIR) + "/assets/scenes/" + file, more);
   scene.sim.threads = threads;
   return scene;
 }

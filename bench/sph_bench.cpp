@@ -97,6 +97,28 @@ void BM_Step(benchmark::State& state) {
   report(state, sim.particles().size());
 }
 
+/// One whole step of the plain Taylor-Green scene with continuity density (S-3) instead of
+/// summation, with the density diffusion `form` (delta 0.1) or none: Molteni & Colagrossi's
+/// (2009), the periodic scenes' form and the same pair loop as Fourtakas et al.'s, or Antuono
+/// et al.'s (2010) with its gradient pass. What the diffusion costs per particle-step, its
+/// pair terms and its per-particle passes together.
+void BM_ContinuityStep(benchmark::State& state, const char* form) {
+  std::vector<std::string> sets = {"fluid.density=continuity"};
+  if (std::string(form) != "none") {
+    sets.emplace_back(std::string("fluid.density_diffusion=") + form);
+    sets.emplace_back("fluid.diffusion_delta=0.1");
+  }
+  sph::scene::Scene scene = sph::bench::resized_scene("taylor_green_plain.toml", state.range(0),
+                                                      static_cast<int>(state.range(1)), sets);
+  sph::Simulation sim(scene.sim, sph::scene::make_particles(scene));
+  sim.step();  // the first step's full sort outside the timed loop (BM_Step)
+  for (auto _ : state) {
+    sim.step();
+    benchmark::DoNotOptimize(sim.diagnostics());
+  }
+  report(state, sim.particles().size());
+}
+
 /// False (and the benchmark skipped) where this build or CPU lacks the `isa` copy.
 bool runs_here(benchmark::State& state, sph::sweeps::Isa isa) {
   if (sph::sweeps::available(isa)) return true;
@@ -175,27 +197,42 @@ void BM_ForcePairs(benchmark::State& state, sph::sweeps::Isa isa) {
   report(state, f.particles.size());
 }
 
+/// The density diffusion's forms in the force pair sweep (pair_sweeps.hpp): Fourtakas et al.'s
+/// (2019; Molteni & Colagrossi's is the same loop with k = 0) with a hydrostatic part and no
+/// gradient arrays, the shipped scenes' form; Antuono et al.'s (2010) with its gradient arrays
+/// filled (their own sweep, ForceEvaluator::density_gradient, is not in this figure).
+enum class Diffusion { none, fourtakas, antuono };
+
 /// The force pair sweep with continuity density (S-3), the kernel `kernel`, with or without
-/// the density diffusion (delta 0.1, Antuono's gradient arrays filled, pair_sweeps.hpp), in
-/// the best instruction set's copy: what a kernel or the diffusion costs per particle-pass.
-void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, bool diffusion) {
+/// the density diffusion (delta 0.1), in the best instruction set's copy: what a kernel or the
+/// diffusion costs per particle-pass.
+void BM_ContinuityPairs(benchmark::State& state, sph::KernelKind kernel, Diffusion diffusion) {
   const int threads = static_cast<int>(state.range(1));
   Fixture f(state.range(0), threads);
   const sph::Particles& p = f.particles;
   const std::size_t n = p.size();
   const std::vector<double> p_over_rho2 = pressure_over_rho2(f);
-  std::vector<double> rate(n), heating(n), gradient(n, 0.01), inverse(n);
-  for (std::size_t i = 0; i < n; ++i)
+  const double c = 0.1 * f.model.kernel.smoothing_length() * f.model.sound_speed;  // delta h c
+  std::vector<double> rate(n), heating(n), gradient(n, 0.01), inverse(n), scaled(n);
+  for (std::size_t i = 0; i < n; ++i) {
     inverse[i] = 1.0 / p.density[i];
+    scaled[i] = 2.0 * c * p.density[i];
+  }
   sph::sweeps::ForcePairs in = force_input(f, threads, p_over_rho2);
   in.density_rate = rate.data();
   in.heating = heating.data();
   in.continuity = true;
   in.kernel = kernel;
-  if (diffusion) {
-    in.diffusion = 0.1 * in.smoothing_length * f.model.sound_speed;
-    in.density_gradient_x = in.density_gradient_y = gradient.data();
+  if (diffusion != Diffusion::none) {
+    in.diffusion = c;
     in.inverse_density = inverse.data();
+    in.diffusion_density = scaled.data();
+  }
+  if (diffusion == Diffusion::fourtakas) {
+    in.hydrostatic_y = -0.01;  // k = rho0 g / c^2 along y (its size does not change the cost)
+  }
+  if (diffusion == Diffusion::antuono) {
+    in.density_gradient_x = in.density_gradient_y = gradient.data();
   }
   for (auto _ : state) {
     sph::sweeps::force_pairs(in);
@@ -328,16 +365,27 @@ BENCHMARK_CAPTURE(BM_DensityPairs, baseline, sph::sweeps::Isa::baseline)->Apply(
 BENCHMARK_CAPTURE(BM_DensityPairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ForcePairs, baseline, sph::sweeps::Isa::baseline)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ForcePairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
-BENCHMARK_CAPTURE(BM_ContinuityPairs, spline, sph::KernelKind::cubic_spline, false)
+BENCHMARK_CAPTURE(BM_ContinuityPairs, spline, sph::KernelKind::cubic_spline, Diffusion::none)
     ->Apply(pair_sizes);
-BENCHMARK_CAPTURE(BM_ContinuityPairs, spline_diffusion, sph::KernelKind::cubic_spline, true)
+BENCHMARK_CAPTURE(BM_ContinuityPairs, spline_diffusion, sph::KernelKind::cubic_spline,
+                  Diffusion::fourtakas)
     ->Apply(pair_sizes);
-BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2, sph::KernelKind::wendland_c2, false)
+BENCHMARK_CAPTURE(BM_ContinuityPairs, spline_diffusion_antuono, sph::KernelKind::cubic_spline,
+                  Diffusion::antuono)
     ->Apply(pair_sizes);
-BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2_diffusion, sph::KernelKind::wendland_c2, true)
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2, sph::KernelKind::wendland_c2, Diffusion::none)
     ->Apply(pair_sizes);
-BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c4, sph::KernelKind::wendland_c4, false)
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2_diffusion, sph::KernelKind::wendland_c2,
+                  Diffusion::fourtakas)
     ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c2_diffusion_antuono, sph::KernelKind::wendland_c2,
+                  Diffusion::antuono)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityPairs, wendland_c4, sph::KernelKind::wendland_c4, Diffusion::none)
+    ->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityStep, plain, "none")->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityStep, diffusion, "molteni")->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ContinuityStep, diffusion_antuono, "antuono")->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ViscousPairs, inviscid, sph::sweeps::Viscosity::none)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ViscousPairs, artificial, sph::sweeps::Viscosity::artificial)
     ->Apply(pair_sizes);

@@ -61,6 +61,7 @@ struct Extras {
   double diffusion = 0.0;  ///< delta h c; 0 = off
   const std::vector<double>* gradient = nullptr;
   const std::vector<double>* inverse_density = nullptr;
+  const std::vector<double>* diffusion_density = nullptr;  ///< 2 C rho
 };
 ForceSums force_sums(const Inputs& in, sweeps::Viscosity viscosity, bool continuity, bool uniform,
                      int threads, sweeps::Isa isa, const Extras& extras = {}) {
@@ -98,7 +99,8 @@ ForceSums force_sums(const Inputs& in, sweeps::Viscosity viscosity, bool continu
        .hydrostatic_y = extras.diffusion != 0.0 ? -1.1 : 0.0,
        .density_gradient_x = extras.gradient ? extras.gradient->data() : nullptr,
        .density_gradient_y = extras.gradient ? extras.gradient->data() : nullptr,
-       .inverse_density = extras.inverse_density ? extras.inverse_density->data() : nullptr},
+       .inverse_density = extras.inverse_density ? extras.inverse_density->data() : nullptr,
+       .diffusion_density = extras.diffusion_density ? extras.diffusion_density->data() : nullptr},
       isa);
   return out;
 }
@@ -169,9 +171,11 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
   }
 }
 
-// The Wendland kernels and the density diffusion (with gradients and a hydrostatic part)
-// give the baseline's bits too, for every kernel, with no, artificial or laminar viscosity,
-// equal and unequal masses, on 1 and 2 threads; the diffusion changes the rate and heats.
+// The Wendland kernels and the density diffusion (with a hydrostatic part, with and without
+// gradients) give the baseline's bits too, for every kernel, with no, artificial or laminar
+// viscosity, equal and unequal masses, on 1 and 2 threads; the diffusion changes the rate,
+// and the gradients change it again. With diffusion the sweep writes no heating (the caller
+// takes it from the rates: DensityDiffusion.HeatingAccountsForTheInternalEnergyItChanges).
 TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
   if (!sweeps::available(sweeps::Isa::avx2)) {
     GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
@@ -179,10 +183,13 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
   using sweeps::Isa;
   for (const bool equal : {true, false}) {
     const Inputs in(equal);
+    constexpr double kDiffusion = 0.004;  // C = delta h c
     std::vector<double> gradient(in.s.particles.size()), inverse(in.s.particles.size());
+    std::vector<double> scaled(in.s.particles.size());
     for (std::size_t i = 0; i < gradient.size(); ++i) {
       gradient[i] = 0.5 * std::sin(2.3 * static_cast<double>(i));
       inverse[i] = 1.0 / in.s.particles.density[i];
+      scaled[i] = 2.0 * kDiffusion * in.s.particles.density[i];
     }
     for (const KernelKind kernel :
          {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
@@ -191,16 +198,17 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
                               density_sums(in, equal, threads, Isa::avx2, kernel)));
         for (const sweeps::Viscosity viscosity :
              {sweeps::Viscosity::none, sweeps::Viscosity::artificial, sweeps::Viscosity::laminar}) {
-          for (const double diffusion : {0.0, 0.004}) {
-            const Extras extras{kernel, diffusion, diffusion != 0.0 ? &gradient : nullptr,
-                                diffusion != 0.0 ? &inverse : nullptr};
+          for (const int form : {0, 1, 2}) {  // off, without and with gradients
+            const double diffusion = form == 0 ? 0.0 : kDiffusion;
+            const Extras extras{kernel, diffusion, form == 2 ? &gradient : nullptr,
+                                form != 0 ? &inverse : nullptr, form != 0 ? &scaled : nullptr};
             const ForceSums a =
                 force_sums(in, viscosity, true, equal, threads, Isa::baseline, extras);
             const ForceSums b = force_sums(in, viscosity, true, equal, threads, Isa::avx2, extras);
             SCOPED_TRACE(::testing::Message()
                          << "equal masses " << equal << ", kernel " << static_cast<int>(kernel)
-                         << ", viscosity " << static_cast<int>(viscosity) << ", diffusion "
-                         << diffusion << ", threads " << threads);
+                         << ", viscosity " << static_cast<int>(viscosity) << ", diffusion " << form
+                         << ", threads " << threads);
             EXPECT_TRUE(same_bits(a.ax, b.ax));
             EXPECT_TRUE(same_bits(a.ay, b.ay));
             EXPECT_TRUE(same_bits(a.rate, b.rate));
@@ -209,7 +217,14 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
               const ForceSums off = force_sums(in, viscosity, true, equal, threads, Isa::baseline,
                                                Extras{kernel, 0.0, nullptr});
               EXPECT_FALSE(same_bits(a.rate, off.rate));
-              EXPECT_FALSE(same_bits(a.heat, off.heat));
+              EXPECT_TRUE(
+                  std::all_of(a.heat.begin(), a.heat.end(), [](double v) { return v == 0.0; }));
+            }
+            if (form == 2) {
+              const Extras plain{kernel, diffusion, nullptr, &inverse, &scaled};
+              const ForceSums without =
+                  force_sums(in, viscosity, true, equal, threads, Isa::baseline, plain);
+              EXPECT_FALSE(same_bits(a.rate, without.rate));
             }
           }
         }

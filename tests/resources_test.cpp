@@ -195,7 +195,8 @@ TEST(MemoryEstimate, CountsEachFluidParticleAndCell) {
 }
 
 // What the physics adds per particle: 8 for each value kept of a step's start, 8 for the
-// viscous heating, 32 for particle shifting.
+// heating (viscosity or density diffusion, once for both), 16 for the diffusion's pair arrays
+// and 104 more for Antuono's gradients, 32 for particle shifting.
 TEST(MemoryEstimate, PhysicsThatKeepsMoreArraysCostsMore) {
   MemoryInputs in = fluid_only(1000, 0);
   const std::int64_t leapfrog = estimate_memory(in).particles;
@@ -204,7 +205,13 @@ TEST(MemoryEstimate, PhysicsThatKeepsMoreArraysCostsMore) {
   in.step_copies = 2;
   in.viscosity = true;
   EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * 8);
+  in.diffusion = true;
+  EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * (8 + 16));
   in.viscosity = false;
+  EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * (8 + 16));
+  in.diffusion_gradient = true;
+  EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * (8 + 16 + 104));
+  in.diffusion = in.diffusion_gradient = false;
   in.shifting = true;
   EXPECT_EQ(estimate_memory(in).particles - leapfrog, 1000 * 32);
 }
@@ -290,6 +297,7 @@ TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
   EXPECT_EQ(tg.frame_height, 512);
   EXPECT_EQ(tg.step_copies, 2);
   EXPECT_FALSE(tg.viscosity);
+  EXPECT_FALSE(tg.diffusion);
   EXPECT_FALSE(tg.particle_frames);
   EXPECT_FALSE(tg.render || tg.vtk || tg.checkpoint);  // the command line's
 
@@ -303,6 +311,8 @@ TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
   EXPECT_EQ(dam.clearance_cells, 250 * 125);
   EXPECT_EQ(dam.step_copies, 3);
   EXPECT_TRUE(dam.viscosity);
+  EXPECT_TRUE(dam.diffusion);  // Fourtakas's form: no gradients
+  EXPECT_FALSE(dam.diffusion_gradient);
   EXPECT_TRUE(dam.particle_frames);
   // Once laid: the column's 50 x 100 fluid particles, and the walls as counted.
   sph::scene::Scene scene = sph::scene::load_scene(sph::testing::scene_path("dam_break"));

@@ -26,11 +26,15 @@ constexpr std::int64_t kBaseBytes = std::int64_t{56} << 20;
 //   NeighborGrid           sorted index and cell of each particle                      8
 //   ForceEvaluator         (p - pb) / rho^2                                            8
 // = 114; and 8 for each value the integrator keeps of a step's start (leapfrog 2, or 3
-// with continuity density; predictor-corrector 6 or 8; Euler 0), 8 for the viscous
-// heating, 32 for particle shifting's shifts and velocity corrections.
+// with continuity density; predictor-corrector 6 or 8; Euler 0), 8 for the heating
+// (viscosity or density diffusion), 16 for the diffusion's 1 / rho and 2 C rho, and for
+// Antuono's form 104 more (its gradient 16, density_gradient()'s scratch 88); 32 for particle
+// shifting's shifts and velocity corrections.
 constexpr std::int64_t kFluidBytes = 114;
 constexpr std::int64_t kStepCopyBytes = 8;
 constexpr std::int64_t kViscosityBytes = 8;
+constexpr std::int64_t kDiffusionBytes = 16;
+constexpr std::int64_t kDiffusionGradientBytes = 104;
 constexpr std::int64_t kShiftingBytes = 32;
 // A wall particle: sph::Particles (85), the force evaluator's x, y, m in its own grid's
 // order (24), that grid's index and cell (8).
@@ -213,6 +217,9 @@ MemoryInputs memory_inputs(const scene::Scene& scene, const LatticeLayout& layou
       break;
   }
   in.viscosity = sim.fluid.viscosity.active();
+  in.diffusion = continuity && sim.fluid.diffusion.active();
+  in.diffusion_gradient =
+      in.diffusion && sim.fluid.diffusion.form == sph::DensityDiffusion::antuono;
   in.shifting = sim.shifting.active();
   return in;
 }
@@ -225,9 +232,10 @@ MemoryEstimate estimate_memory(const MemoryInputs& in) {
   e.base = kBaseBytes;
   e.setup = times(fluid, kSetupSiteBytes) + times(walls, kSetupWallBytes) +
             times(in.clearance_cells, kCellBytes);
-  const std::int64_t per_fluid = kFluidBytes + kStepCopyBytes * std::clamp(in.step_copies, 0, 8) +
-                                 (in.viscosity ? kViscosityBytes : 0) +
-                                 (in.shifting ? kShiftingBytes : 0);
+  const std::int64_t per_fluid =
+      kFluidBytes + kStepCopyBytes * std::clamp(in.step_copies, 0, 8) +
+      (in.viscosity || in.diffusion ? kViscosityBytes : 0) + (in.diffusion ? kDiffusionBytes : 0) +
+      (in.diffusion_gradient ? kDiffusionGradientBytes : 0) + (in.shifting ? kShiftingBytes : 0);
   e.particles = times(fluid, per_fluid) + times(walls, kWallBytes);
   e.grid = times(in.grid_cells, walls > 0 ? 2 * kCellBytes : kCellBytes);
   if (in.render) {

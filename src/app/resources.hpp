@@ -26,15 +26,17 @@ struct MemoryInputs {
   /// Cells of the grid that keeps the fluid clear of the walls while the lattice is laid
   /// (cells of width walls.cutoff; 0 without walls).
   std::int64_t clearance_cells = 0;
-  int frame_width = 0;           ///< frame size [pixels]
-  int frame_height = 0;          ///< [pixels]
-  bool render = false;           ///< frames are rendered
-  bool particle_frames = false;  ///< the frames draw the particles (output.mode = "particles")
-  bool vtk = false;              ///< .vtp files are written (--vtk-every)
-  bool checkpoint = false;       ///< checkpoints are written (--checkpoint-every)
-  int step_copies = 2;           ///< per-particle values the integrator keeps of a step's start
-  bool viscosity = false;        ///< artificial viscosity (its heating, per particle)
-  bool shifting = false;         ///< particle shifting (its shifts and velocity corrections)
+  int frame_width = 0;              ///< frame size [pixels]
+  int frame_height = 0;             ///< [pixels]
+  bool render = false;              ///< frames are rendered
+  bool particle_frames = false;     ///< the frames draw the particles (output.mode = "particles")
+  bool vtk = false;                 ///< .vtp files are written (--vtk-every)
+  bool checkpoint = false;          ///< checkpoints are written (--checkpoint-every)
+  int step_copies = 2;              ///< per-particle values the integrator keeps of a step's start
+  bool viscosity = false;           ///< artificial viscosity (its heating, per particle)
+  bool diffusion = false;           ///< density diffusion (its heating and pair arrays)
+  bool diffusion_gradient = false;  ///< Antuono's form (its gradients and their scratch)
+  bool shifting = false;            ///< particle shifting (its shifts and velocity corrections)
 };
 
 /// The estimate's parts [bytes]; resources.cpp counts each from the code.

@@ -217,41 +217,60 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
 }
 
 void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& grid) {
-  const auto n = grid.cell_start().back();
-  density_gradient_x_.assign(n, 0.0);
-  density_gradient_y_.assign(n, 0.0);
-  if (model_.diffusion.form != DensityDiffusion::antuono) return;
   // Antuono et al. (2010): <grad rho>^L_i = L_i sum_j (rho_j - rho_i) grad_i W_ij V_j with
   // L_i = [sum_j V_j (r_j - r_i) (x) grad_i W_ij]^-1 (exact for a linear field), V_j =
-  // m_j / rho_j, over the fluid neighbours; zero where the matrix is near singular.
-  const std::uint32_t* start = grid.cell_start().data();
-  const Kernel& kernel = model_.kernel;
-  const double support2 = kernel.support_radius() * kernel.support_radius();
-  for_each_cell(grid, model_.threads, [&](std::uint32_t cell, std::uint32_t k0, std::uint32_t k1) {
-    const Stencil stencil = grid.stencil(cell);
-    for (std::uint32_t i = k0; i < k1; ++i) {
-      double mxx = 0.0, mxy = 0.0, myy = 0.0, bx = 0.0, by = 0.0;
-      for (const StencilSegment& s : stencil) {
-        for (std::uint32_t j = start[s.first_cell]; j < start[s.last_cell + 1]; ++j) {
-          const double dx = (p.x[i] - p.x[j]) - s.shift_x, dy = (p.y[i] - p.y[j]) - s.shift_y;
-          const double r2 = dx * dx + dy * dy;
-          if (j == i || r2 >= support2) continue;
-          const double vf = p.mass[j] / p.density[j] * kernel.gradient_factor(std::sqrt(r2));
-          // (r_j - r_i) (x) grad_i W_ij V_j = -(vf) r_ij r_ij^T: symmetric.
-          mxx -= vf * dx * dx;
-          mxy -= vf * dx * dy;
-          myy -= vf * dy * dy;
-          const double drho = p.density[j] - p.density[i];
-          bx += drho * vf * dx;
-          by += drho * vf * dy;
-        }
-      }
-      const double det = mxx * myy - mxy * mxy;
-      if (!(det > 1e-6 * (mxx * mxx + myy * myy))) continue;  // near singular: no correction
-      density_gradient_x_[i] = (myy * bx - mxy * by) / det;
-      density_gradient_y_[i] = (mxx * by - mxy * bx) / det;
+  // m_j / rho_j, over the fluid neighbours; zero where the matrix is near singular. Both sums
+  // are those of particle shifting's pair sweep (sweeps::ShiftPairs), each pair once: its
+  // moment B is the matrix, and its U with the field rho in place of both velocity components
+  // has U_xa = sum_j V_j (rho_j - rho_i) (grad_i W_ij)_a. With R = 0 its concentration
+  // gradient is the plain sum_j V_j grad_i W_ij, computed and not used.
+  const auto n = static_cast<std::size_t>(grid.cell_start().back());
+  density_gradient_x_.resize(n);
+  density_gradient_y_.resize(n);
+  gradient_scratch_.assign(11 * n, 0.0);
+  double* const base = gradient_scratch_.data();
+  auto array = [&](std::size_t k) { return base + k * n; };
+  double* volume = array(0);
+  double* ones = array(1);
+  const sweeps::ShiftSums sums{array(2), array(3), array(4), array(5), array(6),
+                               array(7), array(8), array(9), array(10)};
+  const int threads = thread_count(model_.threads);
+  const double* mass = p.mass.data();
+  const double* density = p.density.data();
+  const auto count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
+  for (std::int64_t i = 0; i < count; ++i) {
+    volume[i] = mass[i] / density[i];
+    ones[i] = 1.0;  // 1 / f(dx / h): any finite value, R = 0 multiplies it away
+  }
+  sweeps::shift_pairs({.grid = &grid,
+                       .threads = threads,
+                       .smoothing_length = model_.kernel.smoothing_length(),
+                       .anti_clumping = 0.0,
+                       .anti_clumping_exponent = 1.0,
+                       .x = p.x.data(),
+                       .y = p.y.data(),
+                       .vx = density,
+                       .vy = density,
+                       .volume = volume,
+                       .inverse_reference = ones,
+                       .sums = sums,
+                       .correct_velocity = true,
+                       .kernel = model_.kernel.kind()});
+  double* gx = density_gradient_x_.data();
+  double* gy = density_gradient_y_.data();
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
+  for (std::int64_t i = 0; i < count; ++i) {
+    const double mxx = sums.moment_xx[i], mxy = sums.moment_xy[i], myy = sums.moment_yy[i];
+    const double bx = sums.velocity_xx[i], by = sums.velocity_xy[i];
+    const double det = mxx * myy - mxy * mxy;
+    if (!(det > 1e-6 * (mxx * mxx + myy * myy))) {  // near singular: no correction
+      gx[i] = gy[i] = 0.0;
+      continue;
     }
-  });
+    gx[i] = (myy * bx - mxy * by) / det;
+    gy[i] = (mxx * by - mxy * bx) / det;
+  }
 }
 
 double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
@@ -266,15 +285,31 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   const auto n = static_cast<std::int64_t>(grid.cell_start().back());
   if (viscosity || diffusion) heating_.resize(static_cast<std::size_t>(n));
   const std::array<double, 2> hydrostatic = hydrostatic_gradient(model_);
-  if (diffusion) {
-    density_gradient(p, grid);
-    inverse_density_.resize(static_cast<std::size_t>(n));
-    for (std::int64_t i = 0; i < n; ++i)
-      inverse_density_[static_cast<std::size_t>(i)] = 1.0 / p.density[static_cast<std::size_t>(i)];
-  }
+  // Antuono's gradients only for that form: the others' G is zero, and the sweep then has a
+  // copy that loads none (ForcePairs::density_gradient_x).
+  const bool gradient = diffusion && model_.diffusion.form == DensityDiffusion::antuono;
+  if (gradient) density_gradient(p, grid);
   const double common_mass = common_mass_;  // of the density sweep, like p/rho^2
   const bool uniform = common_mass > 0.0;
   const int threads = thread_count(model_.threads);
+  // D_i's delta h c (Molteni & Colagrossi 2009, eq. 7)
+  const double diffusion_c =
+      diffusion ? model_.diffusion.delta * model_.kernel.smoothing_length() * model_.sound_speed
+                : 0.0;
+  if (diffusion) {
+    // The pair terms' 1 / rho and 2 C rho (sweeps::ForcePairs::diffusion_density).
+    inverse_density_.resize(static_cast<std::size_t>(n));
+    diffusion_density_.resize(static_cast<std::size_t>(n));
+    double* inverse = inverse_density_.data();
+    double* scaled = diffusion_density_.data();
+    const double* density = p.density.data();
+    const double two_c = 2.0 * diffusion_c;
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i) {
+      inverse[i] = 1.0 / density[i];
+      scaled[i] = two_c * density[i];
+    }
+  }
   double* ax = p.ax.data();
   double* ay = p.ay.data();
   double* density_rate = p.density_rate.data();
@@ -308,16 +343,13 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                        .continuity = continuity,
                        .uniform = uniform,
                        .kernel = model_.kernel.kind(),
-                       // D_i's delta h c (Molteni & Colagrossi 2009, eq. 7)
-                       .diffusion = diffusion
-                                        ? model_.diffusion.delta *
-                                              model_.kernel.smoothing_length() * model_.sound_speed
-                                        : 0.0,
+                       .diffusion = diffusion_c,
                        .hydrostatic_x = hydrostatic[0],
                        .hydrostatic_y = hydrostatic[1],
-                       .density_gradient_x = diffusion ? density_gradient_x_.data() : nullptr,
-                       .density_gradient_y = diffusion ? density_gradient_y_.data() : nullptr,
-                       .inverse_density = diffusion ? inverse_density_.data() : nullptr});
+                       .density_gradient_x = gradient ? density_gradient_x_.data() : nullptr,
+                       .density_gradient_y = gradient ? density_gradient_y_.data() : nullptr,
+                       .inverse_density = diffusion ? inverse_density_.data() : nullptr,
+                       .diffusion_density = diffusion ? diffusion_density_.data() : nullptr});
   if (uniform) {
     // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
     const double m = common_mass, m2 = common_mass * common_mass;
@@ -326,7 +358,26 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
       ax[k] *= m;
       ay[k] *= m;
       if (continuity) density_rate[k] *= m;
-      if (viscosity || diffusion) heating[k] *= m2;
+      if (viscosity && !diffusion) heating[k] *= m2;
+    }
+  }
+  if (diffusion) {
+    // The whole heating from the rates (the sweep sums none with diffusion): per pair the
+    // pressure term's power -m_i m_j (P_i + P_j) v_ij . g and the continuity term's internal-
+    // energy rate m_i P_i m_j v_ij . g + m_j P_j m_i v_ij . g cancel (P = (p - pb)/rho^2 =
+    // du/drho), the viscous terms' power is minus their heating, and the diffusion changes
+    // the internal energy at sum_i m_i P_i D_i. So the heating, viscous plus minus that rate, is
+    //   -sum_i m_i [P_i d rho_i/dt + v_i . a_i]
+    // over the sweep's own rates (before walls and body forces): per particle here, then the
+    // sum below. The same quantity as a sum over pairs, without its two sums per pair.
+    const double* mass = p.mass.data();
+    const double* vx = p.vx.data();
+    const double* vy = p.vy.data();
+    const double* p_over_rho2 = pressure_over_rho2_.data();
+#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
+    for (std::int64_t k = 0; k < n; ++k) {
+      const double m = uniform ? common_mass : mass[k];
+      heating[k] = -m * (p_over_rho2[k] * density_rate[k] + (vx[k] * ax[k] + vy[k] * ay[k]));
     }
   }
   if (!viscosity && !diffusion) return 0.0;

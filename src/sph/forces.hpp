@@ -118,10 +118,13 @@ class ForceEvaluator {
   std::vector<double> pressure_over_rho2_;  ///< (p - pb) / rho^2 of the last density sweep
   double common_mass_ = 0.0;     ///< the last density sweep's particles' common mass; 0: unequal
   std::vector<double> heating_;  ///< m_i sum_j m_j Pi_ij v_ij . grad W (viscosity), diffusion
-  /// The renormalised density gradient <grad rho>^L (Antuono et al. 2010), or zeros for the
-  /// other diffusion forms.
+  /// The renormalised density gradient <grad rho>^L (Antuono et al. 2010), for that diffusion
+  /// form only (the others' G is zero, and their sweep reads none).
   std::vector<double> density_gradient_x_, density_gradient_y_;
-  std::vector<double> inverse_density_;  ///< 1 / rho for the diffusion's pair terms
+  /// density_gradient()'s volumes, a row of ones and the shift sweep's nine sums, [11 n].
+  std::vector<double> gradient_scratch_;
+  std::vector<double> inverse_density_;    ///< 1 / rho for the diffusion's pair terms
+  std::vector<double> diffusion_density_;  ///< 2 C rho for them (sweeps::ForcePairs)
   void density_gradient(const Particles& particles, const NeighborGrid& grid);
   /// Generalised walls: the pressure, density and (no-slip) velocity of every wall particle
   /// from the fluid around it (WallModel::generalised), into the wall_ arrays below.

@@ -66,23 +66,29 @@ struct ForcePairs {
   double* ax;
   double* ay;
   double* density_rate;  ///< continuity only
-  double* heating;       ///< viscosity or diffusion
+  /// Viscosity without diffusion: m_i times the sum of its forward pairs' heating. With
+  /// diffusion the sweep writes none: the caller takes the whole heating from the rates
+  /// (ForceEvaluator::force_sweep).
+  double* heating;
   Viscosity viscosity;
   bool continuity;
   bool uniform;
   KernelKind kernel = KernelKind::cubic_spline;  ///< grad W of W = sigma/h^2 f(q)
-  /// Density diffusion (DiffusionParams, continuity only): with C = delta h c and
-  /// s = -F [2 (rho_j - rho_i) + (2 k + G_i + G_j) . r_ij] (= psi_ij . grad_i W_ij),
-  ///   d rho_i/dt += C s m_j / rho_j,  d rho_j/dt -= C s m_i / rho_i,
-  /// and the heating gains minus the internal-energy rate of these terms. k is the
+  /// Density diffusion (DiffusionParams, continuity only): with C = delta h c, A = 2 C rho
+  /// (diffusion_density), grad_i W_ij = F r_ij, and
+  ///   s = F [(A_i - A_j) - C (2 k + G_i + G_j) . r_ij]   (= C psi_ij . grad_i W_ij),
+  ///   d rho_i/dt += s m_j / rho_j,  d rho_j/dt -= s m_i / rho_i.
+  /// k is the
   /// hydrostatic density gradient (Fourtakas; else 0), G the renormalised density gradient
-  /// (Antuono; null: 0). diffusion = 0: off.
+  /// (Antuono; both arrays or neither: null is G = 0, and then the sweep's own copy loads
+  /// no gradient). diffusion = 0: off.
   double diffusion = 0.0;  ///< C = delta h c
   double hydrostatic_x = 0.0;
   double hydrostatic_y = 0.0;
   const double* density_gradient_x = nullptr;
   const double* density_gradient_y = nullptr;
-  const double* inverse_density = nullptr;  ///< 1 / rho (diffusion only): no division per pair
+  const double* inverse_density = nullptr;    ///< 1 / rho (diffusion only): no division per pair
+  const double* diffusion_density = nullptr;  ///< A = 2 C rho (diffusion only)
 };
 
 /// The sums of the shift's pair loop (ParticleShifter, shifting.hpp), one array each

@@ -254,22 +254,32 @@ void density_impl(const DensityPairs& in) {
 ///   a_i -= m_j T g,  a_j += m_i T g       (Monaghan 1992 eq. 3.3; grad_j W_ji = -g),
 /// which conserves momentum pair by pair, and for continuity density (S-3)
 ///   d rho_i/dt += m_j v_ij . g,  d rho_j/dt += m_i v_ij . g   (v_ji . grad_j W_ji = v_ij . g),
-/// with kDiffusion (continuity only) the density diffusion of ForcePairs::diffusion, and
+/// with kDiffusion (continuity only) the density diffusion of ForcePairs::diffusion (with
+/// kGradient Antuono's gradients G read per pair, else G = 0 and no gradient is loaded), and
 /// the viscous terms of kViscous (ForcePairs::viscosity).
-template <class Shape, Viscosity kViscous, bool kContinuity, bool kDiffusion, bool kUniform>
+template <class Shape, Viscosity kViscous, bool kContinuity, bool kDiffusion, bool kGradient,
+          bool kUniform>
 void force_impl(const ForcePairs& in) {
   static_assert(kContinuity || !kDiffusion);
+  static_assert(kDiffusion || !kGradient);
   constexpr bool kArtificial = kViscous == Viscosity::artificial || kViscous == Viscosity::both;
   constexpr bool kLaminar = kViscous == Viscosity::laminar || kViscous == Viscosity::both;
   constexpr bool kViscosity = kArtificial || kLaminar;
+  // The heating per pair: the viscous terms' without diffusion; with it none (ForcePairs::
+  // heating: the caller takes the whole heating from the rates).
+  constexpr bool kPairHeat = kViscosity && !kDiffusion;
   const double h = in.smoothing_length;
   const double inv_h = 1.0 / h;
   // grad_i W_ij = F(r) (r_i - r_j), F = sigma/h^3 f'(q) / r (METHOD.md "Kernel").
   const double gradient_norm = Shape::kSigma / (h * h * h);
   const double diffusion = in.diffusion;
   const double two_kx = 2.0 * in.hydrostatic_x, two_ky = 2.0 * in.hydrostatic_y;
+  // Without gradients C 2 k, whole; with them 2 k, C multiplied in per pair (ForcePairs).
+  const double diffusion_kx = kGradient ? two_kx : diffusion * two_kx;
+  const double diffusion_ky = kGradient ? two_ky : diffusion * two_ky;
   const double *gradient_x = in.density_gradient_x, *gradient_y = in.density_gradient_y;
   const double* inverse_density = in.inverse_density;
+  const double* diffusion_density = in.diffusion_density;
   const double skip_r2 = 4.0 * h * h * (1.0 + 1e-12);  // for_each_block()
   const double eta2_h2 = in.eta2 * h * h;
   const double alpha_c = in.alpha_c;
@@ -292,10 +302,14 @@ void force_impl(const ForcePairs& in) {
           const double pi_over_rho2 = p_over_rho2[i];
           [[maybe_unused]] const double vxi = kViscosity || kContinuity ? vx[i] : 0.0;
           [[maybe_unused]] const double vyi = kViscosity || kContinuity ? vy[i] : 0.0;
-          [[maybe_unused]] const double rhoi = kViscosity || kDiffusion ? density[i] : 0.0;
+          [[maybe_unused]] const double rhoi = kViscosity ? density[i] : 0.0;
           [[maybe_unused]] const double inv_rhoi = kDiffusion ? inverse_density[i] : 0.0;
-          [[maybe_unused]] const double gxi = kDiffusion ? gradient_x[i] + two_kx : 0.0;
-          [[maybe_unused]] const double gyi = kDiffusion ? gradient_y[i] + two_ky : 0.0;
+          [[maybe_unused]] const double ai = kDiffusion ? diffusion_density[i] : 0.0;
+          // 2 k + G_i (G_j added per pair) with kGradient, else C 2 k (G = 0).
+          [[maybe_unused]] const double gxi =
+              kGradient ? gradient_x[i] + diffusion_kx : diffusion_kx;
+          [[maybe_unused]] const double gyi =
+              kGradient ? gradient_y[i] + diffusion_ky : diffusion_ky;
           std::array<PairSums<Vector>, kParts> vector_sums{};
           PairSums<double> scalar_sums;
           for_each_forward_segment(
@@ -308,7 +322,8 @@ void force_impl(const ForcePairs& in) {
                       const T r = sqrt_of(r2);
                       const T f = Shape::gradient_factor(r, r * inv_h, gradient_norm, inv_h);
                       const T mj = mass_of<kUniform, T>(mass + j);
-                      T term = pi_over_rho2 + load<T>(p_over_rho2 + j);
+                      const T pj_over_rho2 = load<T>(p_over_rho2 + j);
+                      T term = pi_over_rho2 + pj_over_rho2;
                       if constexpr (kViscosity || kContinuity) {
                         const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
                         [[maybe_unused]] const T v_dot_r = dvx * dx + dvy * dy;
@@ -326,7 +341,7 @@ void force_impl(const ForcePairs& in) {
                           sums.ay += mj * kvy;
                           store(ax + j, load<T>(ax + j) - mi * kvx);
                           store(ay + j, load<T>(ay + j) - mi * kvy);
-                          sums.heat -= mj * (kvx * dvx + kvy * dvy);
+                          if constexpr (kPairHeat) sums.heat -= mj * (kvx * dvx + kvy * dvy);
                         }
                         if constexpr (kArtificial) {
                           // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
@@ -335,28 +350,29 @@ void force_impl(const ForcePairs& in) {
                           const T viscous = (-alpha_c * mu + beta * mu * mu) /
                                             (0.5 * (rhoi + load<T>(density + j)));
                           term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
-                          sums.heat += mj * viscous * v_dot_grad;
+                          if constexpr (kPairHeat) sums.heat += mj * viscous * v_dot_grad;
                         }
                         if constexpr (kContinuity && !kDiffusion) {
                           sums.rate += mj * v_dot_grad;  // (S-3)
                           store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
                         }
                         if constexpr (kDiffusion) {
-                          // psi_ij . grad_i W_ij (ForcePairs::diffusion): Molteni & Colagrossi
-                          // (2009) with (r_j - r_i) . r_ij / r^2 = -1, less Antuono et al.'s
-                          // (2010) gradients or Fourtakas et al.'s (2019) hydrostatic part.
-                          const T rhoj = load<T>(density + j);
-                          const T ggx = gxi + load<T>(gradient_x + j);
-                          const T ggy = gyi + load<T>(gradient_y + j);
-                          const T psi_grad = -f * (2.0 * (rhoj - rhoi) + (ggx * dx + ggy * dy));
-                          const T cs = diffusion * psi_grad;
-                          const T inv_rhoj = load<T>(inverse_density + j);
-                          sums.rate += mj * (v_dot_grad + cs * inv_rhoj);  // (S-3) + D_i
+                          // s = C psi_ij . grad_i W_ij (ForcePairs::diffusion): Molteni &
+                          // Colagrossi (2009) with (r_j - r_i) . r_ij / r^2 = -1, less Antuono et
+                          // al.'s (2010) gradients or Fourtakas et al.'s (2019) hydrostatic part.
+                          T gx = gxi, gy = gyi;
+                          if constexpr (kGradient) {
+                            gx += load<T>(gradient_x + j);
+                            gy += load<T>(gradient_y + j);
+                          }
+                          T g_dot_r = gx * dx + gy * dy;
+                          if constexpr (kGradient) g_dot_r *= diffusion;
+                          const T s = f * ((ai - load<T>(diffusion_density + j)) - g_dot_r);
+                          const T to_i = s * load<T>(inverse_density + j);  // D_i's term / m_j
+                          const T to_j = s * inv_rhoi;                      // -D_j's term / m_i
+                          sums.rate += mj * (v_dot_grad + to_i);            // (S-3) + D_i
                           store(density_rate + j,
-                                load<T>(density_rate + j) + mi * (v_dot_grad - cs * inv_rhoi));
-                          // Minus the internal-energy rate m_i P_i D_i + m_j P_j D_j of the pair.
-                          sums.heat -= mj * (cs * (pi_over_rho2 * inv_rhoj -
-                                                   load<T>(p_over_rho2 + j) * inv_rhoi));
+                                load<T>(density_rate + j) + mi * (v_dot_grad - to_j));
                         }
                       }
                       const T tgx = term * f * dx, tgy = term * f * dy;
@@ -376,7 +392,7 @@ void force_impl(const ForcePairs& in) {
           // (1/2) sum_i sum_j m_i m_j Pi_ij v_ij . grad_i W_ij (likewise the laminar term's).
           [[maybe_unused]] const double sum_heat =
               sum_of(vector_sums, &Sums::heat) + scalar_sums.heat;
-          if constexpr (kViscosity || kDiffusion) heating[i] = mi * sum_heat;
+          if constexpr (kPairHeat) heating[i] = mi * sum_heat;
         }
       });
 }
@@ -549,17 +565,21 @@ void density_pairs(const DensityPairs& in) {
 }
 
 void force_pairs(const ForcePairs& in) {
-  // The variants: no continuity, continuity, continuity with diffusion.
-  const int density_terms = in.continuity ? (in.diffusion != 0.0 ? 2 : 1) : 0;
+  // The variants: no continuity, continuity, continuity with diffusion (without or with
+  // Antuono's gradients).
+  const bool gradient = in.density_gradient_x != nullptr && in.density_gradient_y != nullptr;
+  const int density_terms = in.continuity ? (in.diffusion != 0.0 ? (gradient ? 3 : 2) : 1) : 0;
   with_shape(in.kernel, [&](auto shape) {
     with_viscosity(in.viscosity, [&](auto viscous) {
       with_flag(in.uniform, [&](auto uniform) {
         constexpr Viscosity kViscous = decltype(viscous)::value;
         constexpr bool kUniform = decltype(uniform)::value;
         using Shape = decltype(shape);
-        if (density_terms == 2) return force_impl<Shape, kViscous, true, true, kUniform>(in);
-        if (density_terms == 1) return force_impl<Shape, kViscous, true, false, kUniform>(in);
-        force_impl<Shape, kViscous, false, false, kUniform>(in);
+        if (density_terms == 3) return force_impl<Shape, kViscous, true, true, true, kUniform>(in);
+        if (density_terms == 2) return force_impl<Shape, kViscous, true, true, false, kUniform>(in);
+        if (density_terms == 1)
+          return force_impl<Shape, kViscous, true, false, false, kUniform>(in);
+        force_impl<Shape, kViscous, false, false, false, kUniform>(in);
       });
     });
   });
