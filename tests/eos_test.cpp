@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace sph {
 namespace {
 
@@ -45,6 +47,39 @@ TEST(EquationOfState, PressureAndSoundSpeed) {
   EXPECT_DOUBLE_EQ(tait.pressure(2.0), 0.0);
   EXPECT_NEAR(tait.sound_speed_squared(2.0), 9.0, 1e-12);
   EXPECT_LT(tait.pressure(1.9), 0.0);  // Tait allows tension below rho0
+}
+
+// Tait's (S-16) ratio^gamma is raised by multiplication where gamma is whole (eos.hpp): p,
+// dp/drho and u agree with std::pow's formulas to 8 ulp of the magnitudes of their terms
+// (the rounding of up to four products and of pow) over rho/rho0 in [0.5, 1.5], for gamma 2,
+// 7 and 16; a gamma that is not whole (7.5) and one above 16 (17) take std::pow itself: the
+// same bits.
+TEST(EquationOfState, WholeGammaByMultiplicationAgreesWithPow) {
+  constexpr double kUlps = 8.0 * 2.220446049250313e-16;
+  for (const double gamma : {2.0, 7.0, 16.0, 7.5, 17.0}) {
+    const FluidParams f = fluid(EquationOfState::tait, gamma);
+    const EquationOfStateModel eos(f);
+    const double p0 = f.rest_density * f.sound_speed * f.sound_speed / gamma;
+    const bool whole = gamma == std::floor(gamma) && gamma <= 16.0;
+    for (double ratio = 0.5; ratio <= 1.5; ratio += 0.0137) {
+      const double rho = ratio * f.rest_density;
+      const double power = std::pow(ratio, gamma), lower = std::pow(ratio, gamma - 1.0);
+      const double pressure = p0 * (power - 1.0);
+      const double c2 = p0 * gamma * lower / f.rest_density;
+      const double scale = p0 / f.rest_density;
+      const double u = scale * ((lower - 1.0) / (gamma - 1.0) + 1.0 / ratio - 1.0);
+      if (whole) {
+        EXPECT_NEAR(eos.pressure(rho), pressure, kUlps * p0 * (power + 1.0)) << gamma << ratio;
+        EXPECT_NEAR(eos.sound_speed_squared(rho), c2, kUlps * c2) << gamma << " " << ratio;
+        const double terms = scale * ((lower + 1.0) / (gamma - 1.0) + 1.0 / ratio + 1.0);
+        EXPECT_NEAR(eos.internal_energy(rho), u, kUlps * terms) << gamma << " " << ratio;
+      } else {
+        EXPECT_EQ(eos.pressure(rho), pressure) << gamma << " " << ratio;
+        EXPECT_EQ(eos.sound_speed_squared(rho), c2);
+        EXPECT_EQ(eos.internal_energy(rho), u);
+      }
+    }
+  }
 }
 
 }  // namespace
