@@ -124,9 +124,14 @@ int NeighborGrid::cell_of(double x, double y) const {
   // Clamp guards positions that round onto the far edge (x == width after a wrap, a wall
   // particle on the edge of a closed axis).
   // Clamped before the conversion, so that a position far outside cannot overflow the int;
-  // fmax takes a NaN (a diverged particle) to cell 0.
-  const int cx = static_cast<int>(std::fmin(std::fmax(x * inv_cell_w_, 0.0), cells_x_ - 1.0));
-  const int cy = static_cast<int>(std::fmin(std::fmax(y * inv_cell_h_, 0.0), cells_y_ - 1.0));
+  // a NaN (a diverged particle) fails the first comparison and goes to cell 0. Comparisons,
+  // not std::fmin/fmax: GCC calls libm for those (3 % of a continuity run's step).
+  auto clamp = [](double v, double top) {
+    const double low = v >= 0.0 ? v : 0.0;  // NaN: 0
+    return low <= top ? low : top;
+  };
+  const int cx = static_cast<int>(clamp(x * inv_cell_w_, cells_x_ - 1.0));
+  const int cy = static_cast<int>(clamp(y * inv_cell_h_, cells_y_ - 1.0));
   return cy * cells_x_ + cx;
 }
 
