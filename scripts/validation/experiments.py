@@ -862,6 +862,13 @@ def poiseuille_exact(y, t, F, nu, L, terms=200):
     return u
 
 
+def poiseuille_error(y, u, t, F, nu, L):
+    """The largest and the mean |u - u_exact| over u_max = F L^2 / (8 nu) of the particles at
+    heights y (from the bottom wall) with x-velocities u, at time t."""
+    err = np.abs(u - poiseuille_exact(y, t, F, nu, L)) / (F * L * L / (8 * nu))
+    return float(err.max()), float(err.mean())
+
+
 def poiseuille(runner, cfg, outdir):
     """poiseuille.toml (generalised no-slip walls, laminar viscosity, a body force along the
     periodic x) at each resolution, dumps every pois_every: the largest |u - u_exact| over
@@ -893,9 +900,9 @@ def poiseuille(runner, cfg, outdir):
             if t is None or t == 0:
                 continue
             dump = load_dump(path)
-            err = np.abs(dump[:, 2] - poiseuille_exact(dump[:, 1], t, F, nu, L)) / umax
-            rows.append(dict(rows_between_walls=n, t=float(t), max_error=float(err.max()),
-                             mean_error=float(err.mean()), max_v=float(np.abs(dump[:, 3]).max() / umax),
+            max_error, mean_error = poiseuille_error(dump[:, 1], dump[:, 2], t, F, nu, L)
+            rows.append(dict(rows_between_walls=n, t=float(t), max_error=max_error,
+                             mean_error=mean_error, max_v=float(np.abs(dump[:, 3]).max() / umax),
                              energy_drift=float((r.value_at("total_energy", t) - d["total_energy"][0]) /
                                                 max(r.value_at("kinetic_energy", t), 1e-300)),
                              status=r.status, wall_s=r.wall))
@@ -1021,3 +1028,99 @@ def pysph_cavity(runner, cfg, outdir, python):
     runner.log("  pysph_cavity: 1 run")
     write_csv(outdir / "cavity.csv", base_rows + [row], fields)
     write_csv(outdir / "cavity_lines.csv", base_lines + lines, ["code", "line", "coordinate", "value"])
+
+
+# PySPH's pysph.examples.poiseuille: its dx (1/60: 60 rows between walls 1 apart), nu and
+# its dt = min(0.25 h / (c0 + V), 0.125 h^2 / nu, 0.25 sqrt(h / fx)) at h = dx for --re 4.
+PYSPH_POIS_ROWS, PYSPH_POIS_NU, PYSPH_POIS_DT = 60, 0.01, 0.125 * (1.0 / 60) ** 2 / 0.01
+
+# Reads every output of a PySPH run folder (argv[1]) into one npz (argv[2]): t, and the
+# fluid's y, u and v of output k as y_k, u_k, v_k. Run by PySPH's own interpreter.
+PYSPH_DUMP = """
+import os, re, sys
+import numpy as np
+from pysph.solver.utils import load
+outputs = [(int(m.group(1)), f) for f in os.listdir(sys.argv[1])
+           for m in [re.fullmatch(r'.*_(\\d+)\\.(?:hdf5|npz)', f)] if m]
+files = [os.path.join(sys.argv[1], f) for _, f in sorted(outputs)]
+out, times = {}, []
+for k, f in enumerate(files):
+    d = load(f)
+    fl = d['arrays']['fluid']
+    times.append(float(d['solver_data']['t']))
+    out['y_%d' % k], out['u_%d' % k], out['v_%d' % k] = fl.y.copy(), fl.u.copy(), fl.v.copy()
+np.savez(sys.argv[2], t=np.array(times), **out)
+"""
+
+
+def pysph_poiseuille(runner, cfg, outdir, python):
+    """Poiseuille flow side by side with PySPH's own pysph.examples.poiseuille (its TVF scheme,
+    Adami et al. 2013; quintic spline at h = dx): both at PySPH's 60 rows between the walls,
+    the same Reynolds number (u_max L / nu = 4: --re 4, Mach 0.1 in both) and the same
+    dimensionless times tau = t nu / L^2 (poiseuille.toml's t_end = 3 at nu = 0.25 is
+    tau = 0.75; PySPH's nu = 0.01 makes that t = 75), outputs every tau = 0.075. At each the
+    largest and the mean |u - u_exact| over u_max against the series solution (Morris et al.
+    1997 eq. 26) with each code's own F, nu and L."""
+    import subprocess
+    import time
+    from common import display_command
+    fields = ["code", "rows_between_walls", "tau", "t", "max_error", "mean_error", "status", "wall_s", "note"]
+    n, tau_end, tau_every = PYSPH_POIS_ROWS, 0.75, 0.075
+    # sph2d: poiseuille.toml at 60 rows, dumps every tau_every (its dt = 0.125 h^2 / nu at h = 2 dx)
+    dx = 1.0 / n
+    h, nu = 2 * dx, 0.25
+    dt = min(0.25 * h / 10.0, 0.125 * h * h / nu)
+    spec = ("n60", POISEUILLE, dict(sets=[f"particles.spacing={dx!r}", "output.csv_every=20",
+                                          f"domain.size=[{max(0.3, 6.5 * h)!r}, 1.0]"],
+                                    t_end=tau_end / nu, dump_every=max(1, round(tau_every / nu / dt))))
+    r = runner.run_many("pysph_poiseuille", [spec])["n60"]
+    rows = []
+    if r.status != "completed":
+        rows.append(dict(code="sph2d", rows_between_walls=n, status=r.status, wall_s=r.wall))
+    else:
+        sc = r.scene
+        F, nu, L = sc["fluid"]["gravity"][0], sc["fluid"]["viscosity"]["nu"], 1.0
+        step_time = dict(zip(r.diag["step"].astype(int), r.diag["time"]))
+        for step, path in sorted(r.dumps().items()):
+            t = step_time.get(step)
+            if t is None or t == 0:
+                continue
+            dump = load_dump(path)
+            max_error, mean_error = poiseuille_error(dump[:, 1], dump[:, 2], t, F, nu, L)
+            rows.append(dict(code="sph2d", rows_between_walls=n, tau=t * nu / L ** 2, t=t, max_error=max_error,
+                             mean_error=mean_error, status=r.status, wall_s=r.wall,
+                             note="poiseuille.toml, generalised walls, Wendland C2 at h = 2 dx"))
+    reason = pysph_status(python)
+    if reason is not None:
+        rows.append(dict(code="pysph tvf", rows_between_walls=n, status="unavailable", note=reason))
+        write_csv(outdir / "poiseuille_pysph.csv", rows, fields)
+        return
+    out = runner.workdir / "pysph_poiseuille" / "tvf"
+    t_end = tau_end / PYSPH_POIS_NU
+    c = [python, "-m", "pysph.examples.poiseuille", "--re", "4", "--tf", repr(t_end),
+         "--pfreq", str(round(tau_every / PYSPH_POIS_NU / PYSPH_POIS_DT)), "-d", str(out), "-q"]
+    runner.commands.append(("pysph_poiseuille PySPH", display_command(c)))
+    start = time.time()
+    p = subprocess.run(c, capture_output=True, text=True)
+    wall = time.time() - start
+    data = out / "outputs.npz"
+    if p.returncode == 0:
+        q = subprocess.run([python, "-c", PYSPH_DUMP, str(out), str(data)], capture_output=True, text=True)
+    if p.returncode != 0 or q.returncode != 0:
+        err = (p if p.returncode != 0 else q).stderr.strip().splitlines() or ["?"]
+        rows.append(dict(code="pysph tvf", rows_between_walls=n, status="failed", wall_s=wall, note=err[-1]))
+    else:
+        res = np.load(data)
+        # PySPH's own parameters at --re 4 (pysph/examples/poiseuille.py): Vmax = nu Re / (2 d),
+        # fx = 2 nu Vmax / d^2 with d = 0.5, walls at y = 0 and 1.
+        nu, L, d = PYSPH_POIS_NU, 1.0, 0.5
+        F = 2 * nu * (nu * 4 / (2 * d)) / d ** 2
+        for k, t in enumerate(res["t"]):
+            if t == 0:
+                continue
+            max_error, mean_error = poiseuille_error(res[f"y_{k}"], res[f"u_{k}"], float(t), F, nu, L)
+            rows.append(dict(code="pysph tvf", rows_between_walls=n, tau=float(t) * nu / L ** 2, t=float(t),
+                             max_error=max_error, mean_error=mean_error, status="completed", wall_s=wall,
+                             note="pysph.examples.poiseuille --re 4 (tvf, quintic spline, h = dx)"))
+    runner.log(f"  pysph_poiseuille: sph2d and PySPH, {len(rows)} rows")
+    write_csv(outdir / "poiseuille_pysph.csv", rows, fields)

@@ -48,7 +48,7 @@ QUICK = dict(
 # of the conservation, time-step convergence and work-precision charts). A run here that did
 # not complete makes the whole validation fail (exit 1) after the report is written.
 MUST_COMPLETE = {"taylor_green", "tg_variants", "tg_shifting", "tg_viscous", "standing_wave", "probe",
-                 "walls_tank", "dam_break_noise", "poiseuille", "cavity"}
+                 "walls_tank", "dam_break_noise", "poiseuille", "pysph_poiseuille", "cavity"}
 
 
 def unexpected_failures(runner):
@@ -89,6 +89,11 @@ def main():
         ("dam_break_noise", lambda: ex.dam_break_noise(runner, cfg, data)),
         ("poiseuille", lambda: ex.poiseuille(runner, cfg, data)),
         ("cavity", lambda: ex.cavity(runner, cfg, data)),
+        ("pysph_poiseuille", lambda: ex.pysph_poiseuille(runner, cfg, data, "/usr/bin/python3")
+         if a.pysph == "yes" else
+         write_csv(data / "poiseuille_pysph.csv", [dict(code="pysph tvf", status="not run",
+                                                        note="--quick (or --no-pysph): PySPH not run")],
+                   ["code", "status", "note"])),
         ("pysph_cavity", lambda: ex.pysph_cavity(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes"
          else None),
         ("pysph_viscous", lambda: ex.pysph_viscous(runner, cfg, data, "/usr/bin/python3") if a.pysph == "yes"
@@ -116,13 +121,19 @@ def main():
         if exp == "probe":
             continue
         cmds.setdefault(exp, [0, c])[0] += 1
+    if only and (data / "commands.csv").exists():
+        # A partial rerun: its experiments' example commands replace (or join) the full run's.
+        from common import read_csv
+        old = {r["experiment"]: r for r in read_csv(data / "commands.csv") if r["experiment"] not in cmds}
+        rows = list(old.values()) + [dict(experiment=k, runs=v[0], example=v[1]) for k, v in cmds.items()]
+        write_csv(data / "commands.csv", rows, ["experiment", "runs", "example"])
     if only and (data / "meta.json").exists():
         # A partial rerun: the report says which experiments are newer than the full run.
         meta = json.loads((data / "meta.json").read_text())
         meta.setdefault("reruns", []).append(dict(
             experiments=sorted(only), commit=git("rev-parse", "--short", "HEAD"),
             dirty=bool(git("status", "--porcelain", "--", "src", "assets")),
-            date=time.strftime("%Y-%m-%d %H:%M:%S %Z"), mode="quick" if a.quick else "full"))
+            date=time.strftime("%Y-%m-%d %H:%M:%S %Z"), mode="quick" if a.quick else "full", cpu=cpu_model()))
         (data / "meta.json").write_text(json.dumps(meta, indent=1) + "\n")
     if not only:
         write_csv(data / "commands.csv", [dict(experiment=k, runs=v[0], example=v[1]) for k, v in cmds.items()],
