@@ -652,6 +652,11 @@ const std::vector<ErrorCase> error_cases{
     {"nu_not_a_number", "[fluid.viscosity]\nnu = \"0.01\"\n", 2, "fluid.viscosity.nu",
      "expected a number"},
     {"nu_eta2_zero", "[fluid.viscosity]\nnu_eta2 = 0\n", 2, "fluid.viscosity.nu_eta2", "> 0"},
+    // A time step so small that the run would not end: more than 1e12 steps to t_end.
+    {"nu_run_without_end", "[fluid.viscosity]\nnu = 1e20\n", 2, "fluid.viscosity.nu",
+     "steps to time.t_end"},
+    {"sound_speed_run_without_end", "[fluid]\nsound_speed = 1e30\n", 2, "fluid.sound_speed",
+     "a run that would not end"},
     // [particles]
     {"lattice_unknown", "[particles]\nlattice = \"triangle\"\n", 2, "particles.lattice",
      "not one of square | hex"},

@@ -564,6 +564,9 @@ std::vector<Key> domain_and_fluid_keys() {
   at(keys, "fluid.gamma").rule += "; > 1 with tait";
   at(keys, "fluid.initial_density").rule += "; not summation: only with continuity";
   at(keys, "fluid.density_diffusion").rule += "; not none: only with continuity";
+  // (sph::kMaxSteps) the time step these bound must reach t_end in at most 1e12 steps.
+  at(keys, "fluid.sound_speed").rule += "; t_end / (cfl h / c) <= 1e12";
+  at(keys, "fluid.viscosity.nu").rule += "; t_end / (0.125 h^2 / nu) <= 1e12";
   return keys;
 }
 

@@ -4,10 +4,12 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <tuple>
 
 #include "particles.hpp"
+#include "walls.hpp"
 
 namespace sph {
 
@@ -173,6 +175,21 @@ void check_combinations(const SimulationParams& p, bool walls) {
       if (!std::isfinite(speed)) fail("walls.side_speed", "must be finite");
     }
   }
+  {
+    const TimeStepBound bound = time_step_bound(p, walls && !p.walls.generalised());
+    const double steps = p.time.t_end / bound.dt;
+    if (!(steps <= kMaxSteps)) {
+      auto approx = [](double v) {  // 3 significant digits: a message, not a value to reuse
+        std::array<char, 32> text{};
+        std::snprintf(text.data(), text.size(), "%.3g", v);
+        return std::string(text.data());
+      };
+      fail(std::string(bound.field),
+           "makes the time step " + approx(bound.dt) + ", " + approx(steps) +
+               " steps to time.t_end = " + shortest(p.time.t_end) + ": more than " +
+               approx(kMaxSteps) + ", a run that would not end");
+    }
+  }
   if (p.shifting.active()) {
     // The shift moves particles down the concentration gradient: with continuity density the
     // density would need its own correction, and at a wall or free surface (where the
@@ -190,6 +207,25 @@ void check_combinations(const SimulationParams& p, bool walls) {
 }
 
 }  // namespace
+
+TimeStepBound time_step_bound(const SimulationParams& p, bool repulsive_walls) {
+  // (S-25) Courant: dt = C h / c.
+  TimeStepBound bound{p.time.cfl * p.smoothing_length / p.fluid.sound_speed, "fluid.sound_speed"};
+  if (p.fluid.viscosity.laminar()) {
+    // Morris, Fox & Zhu (1997): the explicit viscous term is stable for dt <= 0.125 h^2 / nu.
+    const double h = p.smoothing_length;
+    const double viscous = 0.125 * h * h / p.fluid.viscosity.kinematic;
+    if (viscous < bound.dt) bound = {viscous, "fluid.viscosity.kinematic"};
+  }
+  if (repulsive_walls) {
+    // The wall's own Courant bound: a fluid particle in one wall particle's field
+    // oscillates about r0 with omega^2 = phi''(r0) = (p1 - p2) D / r0^2 (WallForceLaw);
+    // dt <= C / omega keeps 2 pi / C steps per period (25 at C = 0.25).
+    const double wall = p.time.cfl / std::sqrt(WallForceLaw::stiffness_at_cutoff(p.walls));
+    if (wall < bound.dt) bound = {wall, "walls.strength"};
+  }
+  return bound;
+}
 
 ParamError::ParamError(std::string field, std::string reason)
     : std::invalid_argument(field.empty() ? reason : field + ": " + reason),

@@ -308,9 +308,24 @@ std::span<const FieldRule> field_rules();
 /// The rule of `field`; throws std::logic_error for a field without one.
 const FieldRule& field_rule(std::string_view field);
 
+/// The largest time step the parameters allow before a run's forces are known, and the field
+/// whose bound it is: (S-25)'s Courant step cfl h / c ("fluid.sound_speed"), the laminar
+/// viscosity's 0.125 h^2 / nu (Morris, Fox & Zhu 1997; "fluid.viscosity.kinematic") and,
+/// with `repulsive_walls`, the (S-22) walls' cfl / omega ("walls.strength"), the smallest of
+/// those that apply. The runtime force bound (time.force_factor) can only lower it.
+struct TimeStepBound {
+  double dt;
+  std::string_view field;
+};
+TimeStepBound time_step_bound(const SimulationParams& p, bool repulsive_walls);
+
+/// The most steps to time.t_end at time_step_bound() that check_fields accepts: a run that
+/// needs more would not end (a trillion steps; and 1e12 keeps dt above t_end's rounding).
+inline constexpr double kMaxSteps = 1e12;
+
 /// The checks of the parameters alone: every FieldRule, then the rules that tie fields
-/// together (the Tait gamma, the wall exponents and cutoff,
-/// shifting and the density method). `walls`: the particles include wall particles.
+/// together (the Tait gamma, the wall exponents and cutoff, shifting and the density method,
+/// at most kMaxSteps to t_end). `walls`: the particles include wall particles.
 /// \throws ParamError naming the first field that fails
 void check_fields(const SimulationParams& p, bool walls);
 

@@ -278,19 +278,9 @@ struct Simulation::Impl {
   }
 
   double courant_dt() const {
-    // (S-25) Courant: dt = C h / c.
-    double dt = params.time.cfl * params.smoothing_length / params.fluid.sound_speed;
-    if (params.fluid.viscosity.laminar()) {
-      // Morris, Fox & Zhu (1997): the explicit viscous term is stable for dt <= 0.125 h^2 / nu.
-      const double h = params.smoothing_length;
-      dt = std::min(dt, 0.125 * h * h / params.fluid.viscosity.kinematic);
-    }
-    if (fluid == state.particles.size() || params.walls.generalised()) return dt;
-    // The wall's own Courant bound: a fluid particle in one wall particle's field
-    // oscillates about r0 with omega^2 = phi''(r0) = (p1 - p2) D / r0^2 (WallForceLaw);
-    // dt <= C / omega keeps 2 pi / C steps per period (25 at C = 0.25).
-    return std::min(dt,
-                    params.time.cfl / std::sqrt(WallForceLaw::stiffness_at_cutoff(params.walls)));
+    // (S-25), the laminar viscosity's and the repulsive walls' bounds (time_step_bound).
+    const bool repulsive = fluid != state.particles.size() && !params.walls.generalised();
+    return time_step_bound(params, repulsive).dt;
   }
 
   double max_acceleration() const {
