@@ -204,6 +204,44 @@ TEST(DensityDiffusion, HeatingAccountsForTheInternalEnergyItChanges) {
   }
 }
 
+// With viscosity too, the heating (taken from the sweep's rates when the diffusion is on) is
+// the viscous terms' heating, as the sweep sums it pair by pair with the diffusion off, plus
+// the diffusion's -sum_i m_i P_i D_i: for the artificial, the laminar and both, every form,
+// to 1e-12 of the terms' scale. A viscous power missing from (or doubled in) the rates'
+// heating would be ~the viscous heating itself, which is checked to be no smaller than 1e-3
+// of the scale.
+TEST(DensityDiffusion, HeatingWithViscosityAddsTheViscousHeating) {
+  struct Viscous {
+    double alpha, beta, nu;
+  };
+  for (const Viscous viscous :
+       {Viscous{0.5, 1.0, 0.0}, Viscous{0.0, 0.0, 0.05}, Viscous{0.5, 1.0, 0.05}}) {
+    for (const DensityDiffusion form : kForms) {
+      testing::State s = noisy_state(true);
+      s.params.fluid.eos = EquationOfState::tait;  // as above: a total that does not vanish
+      s.params.fluid.gamma = 7.0;
+      s.params.fluid.viscosity.alpha = viscous.alpha;
+      s.params.fluid.viscosity.beta = viscous.beta;
+      s.params.fluid.viscosity.kinematic = viscous.nu;
+      const std::vector<double> d = diffusion_of(s, form);
+      const double viscous_heating = evaluate(s, DensityDiffusion::none).heating;
+      const EquationOfStateModel eos(s.params.fluid);
+      double power = 0.0, scale = std::abs(viscous_heating);
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const double rho = s.particles.density[i];
+        const double term = s.particles.mass[i] * (eos.pressure(rho) - eos.background_pressure()) /
+                            (rho * rho) * d[i];
+        power += term;
+        scale += std::abs(term);
+      }
+      SCOPED_TRACE(::testing::Message()
+                   << to_string(form) << ", alpha " << viscous.alpha << ", nu " << viscous.nu);
+      EXPECT_GT(viscous_heating, 1e-3 * scale);  // the viscosity heats: a sum that can fail
+      EXPECT_NEAR(evaluate(s, form).heating, viscous_heating - power, 1e-12 * scale);
+    }
+  }
+}
+
 // The sweep's term equals a direct O(N^2) sum over minimum images of
 //   D_i = delta h c sum_j psi_ij . grad_i W_ij m_j / rho_j
 // with the renormalised gradients of Antuono et al. computed here from their definition,

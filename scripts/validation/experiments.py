@@ -869,39 +869,57 @@ def poiseuille_error(y, u, t, F, nu, L):
     return float(err.max()), float(err.mean())
 
 
+# poiseuille.toml's nu and c (the dump cadence in steps follows from its dt)
+POIS_NU, POIS_C = 0.25, 10.0
+
+
+def poiseuille_spec(n, every, csv_every, t_end=None):
+    """poiseuille.toml at n rows between the walls (a box at least 6.5 h wide), dumps every
+    `every` time units: its dt = min(0.25 h / c, 0.125 h^2 / nu) with h = 2 dx."""
+    dx = 1.0 / n
+    h = 2 * dx
+    dt = min(0.25 * h / POIS_C, 0.125 * h * h / POIS_NU)
+    kw = dict(sets=[f"particles.spacing={dx!r}", f"output.csv_every={csv_every}",
+                    f"domain.size=[{max(0.3, 6.5 * h)!r}, 1.0]"], dump_every=max(1, round(every / dt)))
+    if t_end is not None:
+        kw["t_end"] = t_end
+    return (f"n{n}", POISEUILLE, kw)
+
+
+def poiseuille_params(r):
+    """F, nu and L (the walls' distance) of a poiseuille.toml run."""
+    sc = r.scene
+    return sc["fluid"]["gravity"][0], sc["fluid"]["viscosity"]["nu"], 1.0
+
+
+def poiseuille_dumps(r):
+    """(t, dump) for each dump of a completed poiseuille.toml run after t = 0."""
+    step_time = dict(zip(r.diag["step"].astype(int), r.diag["time"]))
+    for step, path in sorted(r.dumps().items()):
+        t = step_time.get(step)
+        if t is not None and t != 0:
+            yield float(t), load_dump(path)
+
+
 def poiseuille(runner, cfg, outdir):
     """poiseuille.toml (generalised no-slip walls, laminar viscosity, a body force along the
     periodic x) at each resolution, dumps every pois_every: the largest |u - u_exact| over
     u_max at each dump time (the transient, then the steady profile), the largest |v|, and
     the final profile beside the exact one."""
-    specs = []
-    for n in cfg["pois_rows"]:
-        dx = 1.0 / n
-        # the dump cadence in steps: dt = min(0.25 h / c, 0.125 h^2 / nu) with h = 2 dx
-        h, c, nu = 2 * dx, 10.0, 0.25
-        dt = min(0.25 * h / c, 0.125 * h * h / nu)
-        specs.append((f"n{n}", POISEUILLE, dict(sets=[f"particles.spacing={dx!r}", "output.csv_every=1",
-                                                      f"domain.size=[{max(0.3, 6.5 * h)!r}, 1.0]"],
-                                                dump_every=max(1, round(cfg["pois_every"] / dt)))))
+    specs = [poiseuille_spec(n, cfg["pois_every"], 1) for n in cfg["pois_rows"]]
     runs = runner.run_many("poiseuille", specs)
     rows, profiles = [], []
     for n in cfg["pois_rows"]:
         r = runs[f"n{n}"]
-        sc = r.scene
-        F, nu, L = sc["fluid"]["gravity"][0], sc["fluid"]["viscosity"]["nu"], 1.0
+        F, nu, L = poiseuille_params(r)
         umax = F * L * L / (8 * nu)
         if r.status != "completed":
             rows.append(dict(rows_between_walls=n, status=r.status))
             continue
         d = r.diag
-        step_time = dict(zip(d["step"].astype(int), d["time"]))
-        for step, path in sorted(r.dumps().items()):
-            t = step_time.get(step)
-            if t is None or t == 0:
-                continue
-            dump = load_dump(path)
+        for t, dump in poiseuille_dumps(r):
             max_error, mean_error = poiseuille_error(dump[:, 1], dump[:, 2], t, F, nu, L)
-            rows.append(dict(rows_between_walls=n, t=float(t), max_error=max_error,
+            rows.append(dict(rows_between_walls=n, t=t, max_error=max_error,
                              mean_error=mean_error, max_v=float(np.abs(dump[:, 3]).max() / umax),
                              energy_drift=float((r.value_at("total_energy", t) - d["total_energy"][0]) /
                                                 max(r.value_at("kinetic_energy", t), 1e-300)),
@@ -1066,26 +1084,15 @@ def pysph_poiseuille(runner, cfg, outdir, python):
     from common import display_command
     fields = ["code", "rows_between_walls", "tau", "t", "max_error", "mean_error", "status", "wall_s", "note"]
     n, tau_end, tau_every = PYSPH_POIS_ROWS, 0.75, 0.075
-    # sph2d: poiseuille.toml at 60 rows, dumps every tau_every (its dt = 0.125 h^2 / nu at h = 2 dx)
-    dx = 1.0 / n
-    h, nu = 2 * dx, 0.25
-    dt = min(0.25 * h / 10.0, 0.125 * h * h / nu)
-    spec = ("n60", POISEUILLE, dict(sets=[f"particles.spacing={dx!r}", "output.csv_every=20",
-                                          f"domain.size=[{max(0.3, 6.5 * h)!r}, 1.0]"],
-                                    t_end=tau_end / nu, dump_every=max(1, round(tau_every / nu / dt))))
-    r = runner.run_many("pysph_poiseuille", [spec])["n60"]
+    # sph2d: poiseuille.toml at 60 rows to the same tau, dumps every tau_every
+    spec = poiseuille_spec(n, tau_every / POIS_NU, 20, t_end=tau_end / POIS_NU)
+    r = runner.run_many("pysph_poiseuille", [spec])[spec[0]]
     rows = []
     if r.status != "completed":
         rows.append(dict(code="sph2d", rows_between_walls=n, status=r.status, wall_s=r.wall))
     else:
-        sc = r.scene
-        F, nu, L = sc["fluid"]["gravity"][0], sc["fluid"]["viscosity"]["nu"], 1.0
-        step_time = dict(zip(r.diag["step"].astype(int), r.diag["time"]))
-        for step, path in sorted(r.dumps().items()):
-            t = step_time.get(step)
-            if t is None or t == 0:
-                continue
-            dump = load_dump(path)
+        F, nu, L = poiseuille_params(r)
+        for t, dump in poiseuille_dumps(r):
             max_error, mean_error = poiseuille_error(dump[:, 1], dump[:, 2], t, F, nu, L)
             rows.append(dict(code="sph2d", rows_between_walls=n, tau=t * nu / L ** 2, t=t, max_error=max_error,
                              mean_error=mean_error, status=r.status, wall_s=r.wall,

@@ -227,7 +227,7 @@ void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& gr
   const auto n = static_cast<std::size_t>(grid.cell_start().back());
   density_gradient_x_.resize(n);
   density_gradient_y_.resize(n);
-  gradient_scratch_.assign(11 * n, 0.0);
+  gradient_scratch_.resize(11 * n);
   double* const base = gradient_scratch_.data();
   auto array = [&](std::size_t k) { return base + k * n; };
   double* volume = array(0);
@@ -242,6 +242,10 @@ void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& gr
   for (std::int64_t i = 0; i < count; ++i) {
     volume[i] = mass[i] / density[i];
     ones[i] = 1.0;  // 1 / f(dx / h): any finite value, R = 0 multiplies it away
+    for (double* sum :
+         {sums.gradient_x, sums.gradient_y, sums.moment_xx, sums.moment_xy, sums.moment_yy,
+          sums.velocity_xx, sums.velocity_xy, sums.velocity_yx, sums.velocity_yy})
+      sum[i] = 0.0;  // the sweep adds to them
   }
   sweeps::shift_pairs({.grid = &grid,
                        .threads = threads,
@@ -318,7 +322,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   for (std::int64_t k = 0; k < n; ++k) {
     ax[k] = ay[k] = 0.0;
     if (continuity) density_rate[k] = 0.0;
-    if (viscosity || diffusion) heating[k] = 0.0;
+    if (viscosity && !diffusion) heating[k] = 0.0;  // with diffusion: written after the sweep
   }
   sweeps::force_pairs({.grid = &grid,
                        .threads = threads,
@@ -350,34 +354,34 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
                        .density_gradient_y = gradient ? density_gradient_y_.data() : nullptr,
                        .inverse_density = diffusion ? inverse_density_.data() : nullptr,
                        .diffusion_density = diffusion ? diffusion_density_.data() : nullptr});
-  if (uniform) {
-    // The masses left out of the pair terms: m for a, d rho/dt; m^2 for the heating.
+  // One pass after the sweep. With equal masses, the masses left out of the pair terms: m
+  // for a, d rho/dt; m^2 for the heating. With diffusion, the whole heating from the rates
+  // (the sweep sums none then): per pair the pressure term's power -m_i m_j (P_i + P_j)
+  // v_ij . g and the continuity term's internal-energy rate m_i P_i m_j v_ij . g +
+  // m_j P_j m_i v_ij . g cancel (P = (p - pb)/rho^2 = du/drho), the viscous terms' power is
+  // minus their heating, and the diffusion changes the internal energy at sum_i m_i P_i D_i.
+  // So the heating, viscous plus minus that rate, is
+  //   -sum_i m_i [P_i d rho_i/dt + v_i . a_i]
+  // over the sweep's own rates (before walls and body forces): per particle here, then the
+  // sum below. The same quantity as a sum over pairs, without its two sums per pair.
+  if (uniform || diffusion) {
     const double m = common_mass, m2 = common_mass * common_mass;
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-    for (std::int64_t k = 0; k < n; ++k) {
-      ax[k] *= m;
-      ay[k] *= m;
-      if (continuity) density_rate[k] *= m;
-      if (viscosity && !diffusion) heating[k] *= m2;
-    }
-  }
-  if (diffusion) {
-    // The whole heating from the rates (the sweep sums none with diffusion): per pair the
-    // pressure term's power -m_i m_j (P_i + P_j) v_ij . g and the continuity term's internal-
-    // energy rate m_i P_i m_j v_ij . g + m_j P_j m_i v_ij . g cancel (P = (p - pb)/rho^2 =
-    // du/drho), the viscous terms' power is minus their heating, and the diffusion changes
-    // the internal energy at sum_i m_i P_i D_i. So the heating, viscous plus minus that rate, is
-    //   -sum_i m_i [P_i d rho_i/dt + v_i . a_i]
-    // over the sweep's own rates (before walls and body forces): per particle here, then the
-    // sum below. The same quantity as a sum over pairs, without its two sums per pair.
     const double* mass = p.mass.data();
     const double* vx = p.vx.data();
     const double* vy = p.vy.data();
     const double* p_over_rho2 = pressure_over_rho2_.data();
 #pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
     for (std::int64_t k = 0; k < n; ++k) {
-      const double m = uniform ? common_mass : mass[k];
-      heating[k] = -m * (p_over_rho2[k] * density_rate[k] + (vx[k] * ax[k] + vy[k] * ay[k]));
+      if (uniform) {
+        ax[k] *= m;
+        ay[k] *= m;
+        if (continuity) density_rate[k] *= m;
+        if (viscosity && !diffusion) heating[k] *= m2;
+      }
+      if (diffusion) {
+        const double mk = uniform ? m : mass[k];
+        heating[k] = -mk * (p_over_rho2[k] * density_rate[k] + (vx[k] * ax[k] + vy[k] * ay[k]));
+      }
     }
   }
   if (!viscosity && !diffusion) return 0.0;
