@@ -188,6 +188,30 @@ TEST(TaylorGreen, DefaultSceneIsTheAssignmentsCaseWithTheRecommendedMethod) {
   EXPECT_FALSE(scene.sim.fluid.diffusion.active());
 }
 
+// taylor_green_delta_plus.toml: the default scene's case and lattice with delta+-SPH
+// (Sun et al. 2017), as its comments justify: continuity density from rho0 with Antuono et
+// al.'s diffusion, delta 0.1, and the shift's anti-clumping R = 0.5; all else as the default.
+TEST(TaylorGreen, DeltaPlusIsTheDefaultWithContinuityDensityAndDiffusion) {
+  const Scene base = sph::scene::load_scene(scene_path("taylor_green"));
+  const Scene scene = sph::scene::load_scene(scene_path("taylor_green_delta_plus"));
+  EXPECT_EQ(scene.sim.fluid.density, sph::DensityMethod::continuity);
+  EXPECT_EQ(scene.sim.fluid.initial_density, sph::InitialDensity::rest);
+  EXPECT_EQ(scene.sim.fluid.diffusion.form, sph::DensityDiffusion::antuono);
+  EXPECT_EQ(scene.sim.fluid.diffusion.delta, 0.1);
+  EXPECT_EQ(scene.sim.shifting.anti_clumping, 0.5);
+  EXPECT_EQ(scene.sim.shifting.coefficient, base.sim.shifting.coefficient);
+  EXPECT_EQ(scene.sim.shifting.correct_velocity, base.sim.shifting.correct_velocity);
+  EXPECT_EQ(scene.sim.kernel, base.sim.kernel);
+  EXPECT_EQ(scene.sim.fluid.sound_speed, base.sim.fluid.sound_speed);
+  EXPECT_EQ(scene.sim.fluid.background_pressure, base.sim.fluid.background_pressure);
+  EXPECT_EQ(scene.sim.fluid.viscosity.active(), false);
+  EXPECT_EQ(scene.lattice.h_over_dx, base.lattice.h_over_dx);
+  EXPECT_EQ(scene.lattice.jitter, base.lattice.jitter);
+  EXPECT_EQ(scene.lattice.spacing, base.lattice.spacing);
+  EXPECT_EQ(scene.sim.time.cfl, base.sim.time.cfl);
+  EXPECT_EQ(scene.sim.time.t_end, base.sim.time.t_end);
+}
+
 // The assignment's plain method, with the values its comments justify.
 TEST(TaylorGreen, HasTheDocumentedSettings) {
   const Scene scene = sph::scene::load_scene(scene_path("taylor_green_plain"));
@@ -497,10 +521,8 @@ TEST(Overrides, ShiftingValuesAreChecked) {
   EXPECT_EQ(
       load_error(tg, {"shifting.correct_velocity=1"}),
       "--set shifting.correct_velocity=1: expected a boolean (true or false), got an integer");
-  const std::string continuity =
-      load_error(tg, {"shifting.coefficient=2", "fluid.density=continuity"});
-  EXPECT_NE(continuity.find("shifting.coefficient"), std::string::npos) << continuity;
-  EXPECT_NE(continuity.find("needs summation density"), std::string::npos) << continuity;
+  // With continuity density the shift moves the position only (delta+-SPH): accepted.
+  EXPECT_EQ(load_error(tg, {"shifting.coefficient=2", "fluid.density=continuity"}), "");
   const std::string walls = load_error(
       tg,
       {"domain.periodic_y=false", "walls.sides=[\"bottom\", \"top\"]", "shifting.coefficient=2"});

@@ -285,13 +285,13 @@ TEST(Shifting, CoefficientZeroIsThePlainRun) {
   EXPECT_FALSE(plain.active_terms().particle_shifting);
 }
 
-// The core refuses what the shift does not support: continuity density (it would need
-// its own correction) and walls (the concentration gradient at a wall pushes particles
-// into it).
-TEST(Shifting, RefusesContinuityDensityAndBadParameters) {
+// The core refuses what the shift does not support, walls (the concentration gradient at a
+// wall pushes particles into it; tests/scene_test.cpp), and bad parameters; continuity
+// density it accepts (the shift then moves the position only).
+TEST(Shifting, RefusesBadParametersAndAcceptsContinuityDensity) {
   testing::State s = taylor_green_state(1.0 / 30.0, true);
   s.params.fluid.density = DensityMethod::continuity;
-  EXPECT_THROW(Simulation(s.params, s.particles), std::invalid_argument);
+  EXPECT_NO_THROW(Simulation(s.params, s.particles));
   testing::State t = taylor_green_state(1.0 / 30.0, true);
   t.params.shifting.max_shift = 0.0;
   EXPECT_THROW(Simulation(t.params, t.particles), std::invalid_argument);
@@ -350,6 +350,50 @@ TEST(Shifting, TaylorGreenIsMoreAccurateThanPlain) {
   EXPECT_LT(shifted[1], 0.05);
   EXPECT_LT(shifted[1], plain[1] / 3.0);
   EXPECT_NEAR(shifted[0], 1.0, 0.01);
+}
+
+/// taylor_green_state's shifted vortex run as delta+-SPH (Sun et al. 2017), the default
+/// scene's method: Wendland C2, continuity density from rho0 with Antuono et al.'s (2010)
+/// density diffusion (delta 0.1), anti-clumping R = 0.5.
+testing::State delta_plus_state(double spacing) {
+  testing::State s = taylor_green_state(spacing, true);
+  s.params.kernel = KernelKind::wendland_c2;
+  s.params.fluid.density = DensityMethod::continuity;
+  s.params.fluid.initial_density = InitialDensity::rest;
+  s.params.fluid.diffusion.form = DensityDiffusion::antuono;
+  s.params.shifting.anti_clumping = 0.5;
+  return s;
+}
+
+// Why the default scene integrates the density (docs/NUMERICS.md "Particle shifting"): a
+// shifted arrangement is never quite regular, and the summation density (S-11) turns what
+// irregularity is left into pressure noise, while the continuity density, smoothed by the
+// diffusion, does not. On the vortex at 30^2, t = 0.5, the delta+-SPH run's L1 speed error is
+// under 0.025 and under 0.6 of the summation-density run's on the same lattice and kernel
+// (measured 0.0135 against 0.031), its kinetic energy ratio within 1 % of 1
+// (0.993), and mass stays exact. About 1 s.
+TEST(Shifting, WithContinuityDensityAndDiffusionTheVortexIsQuieter) {
+  testing::State summation = taylor_green_state(1.0 / 30.0, true);
+  summation.params.kernel = KernelKind::wendland_c2;
+  summation.params.shifting.anti_clumping = 0.5;
+  const testing::State plus = delta_plus_state(1.0 / 30.0);
+  double mass0 = 0.0;
+  for (const double m : plus.particles.mass)
+    mass0 += m;
+  const auto a = taylor_green_metrics(summation, 0.5);
+  const auto b = taylor_green_metrics(plus, 0.5);
+  std::printf("30^2, t = 0.5: summation KE %.4f L1 %.4f; continuity + antuono KE %.4f L1 %.4f\n",
+              a[0], a[1], b[0], b[1]);
+  EXPECT_LT(b[1], 0.025);
+  EXPECT_LT(b[1], 0.6 * a[1]);
+  EXPECT_NEAR(b[0], 1.0, 0.01);
+  Simulation sim(plus.params, plus.particles);
+  for (int k = 0; k < 20; ++k)
+    ASSERT_EQ(sim.step(), StepStatus::ok);
+  double mass = 0.0;
+  for (const double m : sim.particles().mass)
+    mass += m;
+  EXPECT_EQ(mass, mass0);  // the masses are constants: the shift moves no mass
 }
 
 }  // namespace

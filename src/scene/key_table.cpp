@@ -768,8 +768,8 @@ std::vector<Key> shifting_keys() {
   };
   for (Key& key : keys)
     key.after_layout = true;
-  // The core's rule (check_fields): shifting > 0 needs summation density and no walls.
-  at(keys, "shifting.coefficient").rule += "; > 0 needs summation density and no walls";
+  // The core's rule (check_combinations): shifting > 0 needs a wall-free fluid.
+  at(keys, "shifting.coefficient").rule += "; > 0 needs no walls";
   return keys;
 }
 

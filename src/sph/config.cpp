@@ -191,13 +191,11 @@ void check_combinations(const SimulationParams& p, bool walls) {
     }
   }
   if (p.shifting.active()) {
-    // The shift moves particles down the concentration gradient: with continuity density the
-    // density would need its own correction, and at a wall or free surface (where the
-    // concentration drops) it would push particles out; neither is implemented.
-    if (fluid.density != DensityMethod::summation) {
-      fail("shifting.coefficient",
-           "needs summation density (the shift does not correct an integrated density)");
-    }
+    // The shift moves particles down the concentration gradient. At a wall or free surface
+    // (where the concentration drops) it would push particles out, so it is refused there.
+    // With continuity density the shift moves the position only and each particle keeps its
+    // integrated density, as DualSPHysics's shifting does (its Verlet and symplectic steps
+    // add the shift to the displacement alone); docs/NUMERICS.md "Particle shifting".
     if (walls) {
       fail("shifting.coefficient",
            "is for wall-free (periodic) fluid only: at a wall or free surface the "
