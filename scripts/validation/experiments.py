@@ -166,8 +166,9 @@ def tg_shifting(runner, cfg, outdir):
 
 
 # Kernels and density diffusion (docs/NUMERICS.md "Kernels", "Density diffusion") on the plain
-# scene's vortex, one --set list each, and the default scene's method (shifting with the
-# Wendland C2 kernel). (name, label, scene, sets)
+# scene's vortex, one --set list each, the default scene's method (shifting with the
+# Wendland C2 kernel) and delta+-SPH (that with continuity density and Antuono's diffusion).
+# (name, label, scene, sets)
 WENDLAND2 = ["particles.kernel=wendland_c2", "particles.h_over_dx=2"]
 CONTINUITY = ["fluid.density=continuity"]
 METHOD_VARIANTS = [
@@ -180,6 +181,8 @@ METHOD_VARIANTS = [
      WENDLAND2 + CONTINUITY + ["fluid.density_diffusion=antuono"]),
     ("default", "shifting A 3 + Wendland C2 h/dx 2, jitter 0.05 (taylor_green.toml)",
      SCENES / "taylor_green.toml", []),
+    ("delta_plus", "delta+-SPH: the default + continuity, Antuono diffusion 0.1, R 0.5 "
+     "(taylor_green_delta_plus.toml)", SCENES / "taylor_green_delta_plus.toml", []),
 ]
 
 

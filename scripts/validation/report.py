@@ -440,6 +440,16 @@ def main():
                  "KE t=" + meth[0]["t"], "L1 t=" + meth[0]["t"], "energy drift"],
                 [[r["label"], f"{r['n']}^2", r["status"], f(r["wall_s"]), f(r["ke_ratio_first"], 4), f(r["l1_first"]),
                   f(r["ke_ratio"], 4), f(r["l1"]), f"{100 * num(r['energy_drift']):+.2f} %"] for r in meth]))
+        # Issue 16's goal for the inviscid vortex at 50^2: L1 <= 0.02 at the first time (0.5)
+        # and <= 0.03 at t = 1, the KE ratio within 1 % of 1 at both.
+        if meth[0]["n"] == "50" and num(meth[0]["t_first"]) == 0.5 and num(meth[0]["t"]) == 1.0:
+            def meets(r):
+                return (r["status"] == "completed" and num(r["l1_first"]) <= 0.02 and num(r["l1"]) <= 0.03
+                        and abs(num(r["ke_ratio_first"]) - 1) <= 0.01 and abs(num(r["ke_ratio"]) - 1) <= 0.01)
+            met = [r["label"] for r in meth if meets(r)]
+            w("Goal at 50^2 (L1 <= 0.02 at t = 0.5 and <= 0.03 at t = 1, KE within 1 % at both; PySPH's best, "
+              "edac with perturbation, is in the work-precision table above): "
+              + ("**met** by " + "; ".join(met) if met else "**not met** by any of these") + ".\n")
         commands("tg_methods")
     if py:
         if not any(r.get("status") == "completed" for r in py):
