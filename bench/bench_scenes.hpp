@@ -33,8 +33,9 @@ inline sph::scene::Scene default_scene(long particles, int threads) {
   return resized_scene("taylor_green_plain.toml", particles, threads);
 }
 
-/// The shipped default scene (taylor_green.toml: the plain scene's vortex with particle
-/// shifting and the Wendland C2 kernel at h/dx = 2), resized likewise.
+/// The shipped default scene (taylor_green.toml: the plain scene's vortex by delta+-SPH,
+/// particle shifting with the Wendland C2 kernel at h/dx = 2 and continuity density with
+/// Antuono et al.'s diffusion), resized likewise.
 inline sph::scene::Scene shifted_scene(long particles, int threads) {
   return resized_scene("taylor_green.toml", particles, threads);
 }

@@ -170,8 +170,9 @@ INSTANTIATE_TEST_SUITE_P(Scenes, ShippedScene, testing::ValuesIn(shipped_scenes)
                          [](const auto& param_info) { return param_info.param; });
 
 // The default scene stays the assignment's case (inviscid, periodic, no walls, no gravity,
-// (S-15) at Mach 0.1) and runs the method its comments justify: shifting A = 3 with the
-// Wendland C2 kernel at h/dx = 2 on a hex lattice jittered by 0.05 dx.
+// (S-15) at Mach 0.1) and runs the method its comments justify, delta+-SPH: shifting A = 3
+// (R = 1) with the Wendland C2 kernel at h/dx = 2 on a hex lattice jittered by 0.05 dx, and
+// continuity density with Antuono et al.'s diffusion, started from the exact pressure.
 TEST(TaylorGreen, DefaultSceneIsTheAssignmentsCaseWithTheRecommendedMethod) {
   const Scene scene = sph::scene::load_scene(scene_path("taylor_green"));
   EXPECT_TRUE(scene.sim.domain.periodic_x && scene.sim.domain.periodic_y);
@@ -185,31 +186,21 @@ TEST(TaylorGreen, DefaultSceneIsTheAssignmentsCaseWithTheRecommendedMethod) {
   EXPECT_EQ(scene.sim.shifting.coefficient, 3.0);
   EXPECT_EQ(scene.lattice.h_over_dx, 2.0);
   EXPECT_EQ(scene.lattice.jitter, 0.05);
-  EXPECT_FALSE(scene.sim.fluid.diffusion.active());
-}
-
-// taylor_green_delta_plus.toml: the default scene's case and lattice with delta+-SPH
-// (Sun et al. 2017), as its comments justify: continuity density from rho0 with Antuono et
-// al.'s diffusion, delta 0.1, and the shift's anti-clumping R = 0.5; all else as the default.
-TEST(TaylorGreen, DeltaPlusIsTheDefaultWithContinuityDensityAndDiffusion) {
-  const Scene base = sph::scene::load_scene(scene_path("taylor_green"));
-  const Scene scene = sph::scene::load_scene(scene_path("taylor_green_delta_plus"));
+  EXPECT_EQ(scene.sim.shifting.anti_clumping, 1.0);
   EXPECT_EQ(scene.sim.fluid.density, sph::DensityMethod::continuity);
-  EXPECT_EQ(scene.sim.fluid.initial_density, sph::InitialDensity::rest);
   EXPECT_EQ(scene.sim.fluid.diffusion.form, sph::DensityDiffusion::antuono);
   EXPECT_EQ(scene.sim.fluid.diffusion.delta, 0.1);
-  EXPECT_EQ(scene.sim.shifting.anti_clumping, 0.5);
-  EXPECT_EQ(scene.sim.shifting.coefficient, base.sim.shifting.coefficient);
-  EXPECT_EQ(scene.sim.shifting.correct_velocity, base.sim.shifting.correct_velocity);
-  EXPECT_EQ(scene.sim.kernel, base.sim.kernel);
-  EXPECT_EQ(scene.sim.fluid.sound_speed, base.sim.fluid.sound_speed);
-  EXPECT_EQ(scene.sim.fluid.background_pressure, base.sim.fluid.background_pressure);
-  EXPECT_EQ(scene.sim.fluid.viscosity.active(), false);
-  EXPECT_EQ(scene.lattice.h_over_dx, base.lattice.h_over_dx);
-  EXPECT_EQ(scene.lattice.jitter, base.lattice.jitter);
-  EXPECT_EQ(scene.lattice.spacing, base.lattice.spacing);
-  EXPECT_EQ(scene.sim.time.cfl, base.sim.time.cfl);
-  EXPECT_EQ(scene.sim.time.t_end, base.sim.time.t_end);
+  // The initial density of the exact pressure: rho0 - (rho0 U^2 / (4 c^2)) (cos 4 pi x +
+  // cos 4 pi y), isothermal with gamma = 1, U = 1, c = 10.
+  ASSERT_EQ(scene.sim.fluid.initial_density, sph::InitialDensity::given);
+  Scene copy = scene;
+  const sph::Particles particles = sph::scene::make_particles(copy);
+  const double pi = std::numbers::pi;
+  for (std::size_t i = 0; i < particles.size(); i += 97) {
+    const double x = particles.x[i], y = particles.y[i];
+    EXPECT_NEAR(particles.density[i], 1.0 - (std::cos(4 * pi * x) + std::cos(4 * pi * y)) / 400.0,
+                1e-15);
+  }
 }
 
 // The assignment's plain method, with the values its comments justify.
@@ -504,6 +495,54 @@ TEST(Overrides, ValuesGetTheSameChecksAsTheFile) {
   EXPECT_NE(bad_expression.find("--set initial.v=sin(2*pi*x: cannot parse expression"),
             std::string::npos)
       << bad_expression;
+}
+
+// initial.density (docs/SCENES.md): the continuity density's start, read only with
+// fluid.initial_density = "expression", and finite and > 0 at every particle (a density
+// <= 0 would make the EOS's pressure, and 1/rho in every pair term, meaningless).
+TEST(Overrides, InitialDensityExpressionIsChecked) {
+  const auto tg = scene_path("taylor_green_plain");
+  const std::vector<std::string> continuity = {"fluid.density=continuity",
+                                               "fluid.initial_density=expression"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> sets = continuity;
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    return sets;
+  };
+  EXPECT_EQ(load_error(tg, with({"initial.density=1 + 0.001 * sin(2 * pi * x)"})), "");
+  const std::string missing = load_error(tg, continuity);
+  EXPECT_NE(missing.find("fluid.initial_density"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("needs initial.density"), std::string::npos) << missing;
+  const std::string unused = load_error(tg, {"initial.density=1"});
+  EXPECT_NE(unused.find("initial.density"), std::string::npos) << unused;
+  EXPECT_NE(unused.find("fluid.initial_density = \"expression\""), std::string::npos) << unused;
+  const std::string summation =
+      load_error(tg, {"fluid.initial_density=expression", "initial.density=1"});
+  EXPECT_NE(summation.find("only the continuity density starts from it"), std::string::npos)
+      << summation;
+  const std::string negative = load_error(tg, with({"initial.density=x - 0.5"}));
+  EXPECT_NE(negative.find("initial.density"), std::string::npos) << negative;
+  EXPECT_NE(negative.find("a density must be finite and > 0"), std::string::npos) << negative;
+  const std::string infinite = load_error(tg, with({"initial.density=1 / (x - x)"}));
+  EXPECT_NE(infinite.find("initial.density"), std::string::npos) << infinite;
+  const std::string bad = load_error(tg, with({"initial.density=1 +"}));
+  EXPECT_NE(bad.find("initial.density"), std::string::npos) << bad;
+}
+
+// Each particle starts with the expression's value at its own (jittered) place.
+TEST(TaylorGreen, InitialDensityIsTheExpressionAtEachParticle) {
+  Scene scene =
+      sph::scene::load_scene(scene_path("taylor_green_plain"),
+                             {"fluid.density=continuity", "fluid.initial_density=expression",
+                              "particles.jitter=0.1", "initial.density=1 + 0.01 * x * y"});
+  const sph::Particles particles = sph::scene::make_particles(scene);
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    ASSERT_DOUBLE_EQ(particles.density[i], 1.0 + 0.01 * particles.x[i] * particles.y[i]);
+  // The Simulation keeps them (InitialDensity::given).
+  const sph::Simulation sim(scene.sim, particles);
+  const sph::Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_DOUBLE_EQ(p.density[i], 1.0 + 0.01 * p.x[i] * p.y[i]);
 }
 
 // Particle shifting (docs/SCENES.md [shifting]): each bad value is refused at its key, and

@@ -354,14 +354,14 @@ TEST(Shifting, TaylorGreenIsMoreAccurateThanPlain) {
 
 /// taylor_green_state's shifted vortex run as delta+-SPH (Sun et al. 2017), the default
 /// scene's method: Wendland C2, continuity density from rho0 with Antuono et al.'s (2010)
-/// density diffusion (delta 0.1), anti-clumping R = 0.5.
+/// density diffusion (delta 0.1), anti-clumping R = 1, from rho0.
 testing::State delta_plus_state(double spacing) {
   testing::State s = taylor_green_state(spacing, true);
   s.params.kernel = KernelKind::wendland_c2;
   s.params.fluid.density = DensityMethod::continuity;
   s.params.fluid.initial_density = InitialDensity::rest;
   s.params.fluid.diffusion.form = DensityDiffusion::antuono;
-  s.params.shifting.anti_clumping = 0.5;
+  s.params.shifting.anti_clumping = 1.0;
   return s;
 }
 
@@ -370,12 +370,12 @@ testing::State delta_plus_state(double spacing) {
 // irregularity is left into pressure noise, while the continuity density, smoothed by the
 // diffusion, does not. On the vortex at 30^2, t = 0.5, the delta+-SPH run's L1 speed error is
 // under 0.025 and under 0.6 of the summation-density run's on the same lattice and kernel
-// (measured 0.0135 against 0.031), its kinetic energy ratio within 1 % of 1
-// (0.993), and mass stays exact. About 1 s.
+// (measured 0.012 against 0.043), its kinetic energy ratio within 1 % of 1 (0.996), and
+// mass stays exact. About 1 s.
 TEST(Shifting, WithContinuityDensityAndDiffusionTheVortexIsQuieter) {
   testing::State summation = taylor_green_state(1.0 / 30.0, true);
   summation.params.kernel = KernelKind::wendland_c2;
-  summation.params.shifting.anti_clumping = 0.5;
+  summation.params.shifting.anti_clumping = 1.0;
   const testing::State plus = delta_plus_state(1.0 / 30.0);
   double mass0 = 0.0;
   for (const double m : plus.particles.mass)
@@ -394,6 +394,43 @@ TEST(Shifting, WithContinuityDensityAndDiffusionTheVortexIsQuieter) {
   for (const double m : sim.particles().mass)
     mass += m;
   EXPECT_EQ(mass, mass0);  // the masses are constants: the shift moves no mass
+}
+
+// The fluid fills the periodic box, so its volume sum_i m_i / rho_i is the box's area: with
+// continuity density that holds only if the densities follow the shift's reordering of the
+// particles (Simulation::Impl::shift adds the fall of the mean summation density). On the
+// delta+-SPH vortex at 30^2 the volume stays within 5e-4 of the area to t = 0.5 (measured
+// +1.3e-4; without the shift's mean change -2.1e-3, the integrated density's mean having
+// risen).
+TEST(Shifting, WithContinuityDensityTheFluidStillFillsTheBox) {
+  testing::State s = delta_plus_state(1.0 / 30.0);
+  s.params.time.t_end = 0.5;
+  Simulation sim(s.params, s.particles);
+  ASSERT_TRUE(testing::run_to_end(sim));
+  double volume = 0.0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    volume += sim.particles().mass[i] / sim.particles().density[i];
+  const double area = s.params.domain.width * s.params.domain.height;
+  std::printf("30^2, t = 0.5: volume / area - 1 = %.2e\n", volume / area - 1.0);
+  EXPECT_NEAR(volume / area, 1.0, 5e-4);
+}
+
+// The shift's mean density change is a serial sum in cell order: continuity runs with
+// shifting are bitwise the same on 1 and 2 threads too (leapfrog, 20 steps, ~460 particles).
+TEST(Shifting, WithContinuityDensitySameBitsOnOneAndTwoThreads) {
+  std::vector<Particles> results;
+  for (const int threads : {1, 2}) {
+    testing::State s = delta_plus_state(1.0 / 20.0);
+    s.params.threads = threads;
+    s.params.min_particles_per_thread = 1;
+    Simulation sim(s.params, s.particles);
+    for (int k = 0; k < 20; ++k)
+      ASSERT_EQ(sim.step(), StepStatus::ok);
+    results.push_back(sim.particles());
+  }
+  EXPECT_TRUE(same_bits(results[0].x, results[1].x));
+  EXPECT_TRUE(same_bits(results[0].vx, results[1].vx));
+  EXPECT_TRUE(same_bits(results[0].density, results[1].density));
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 // produced is refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -100,6 +102,23 @@ TEST(SimulationState, InconsistentStatesAreRefused) {
 
 // A smoothing length tiny against the box (a crafted checkpoint's, or a scene's) is refused
 // with a message naming it, before the grid is allocated: 65536^2 cells would overflow.
+// InitialDensity::given keeps the densities the caller set (a scene's initial.density), and
+// refuses one that no equation of state can take: zero, negative or not finite.
+TEST(SimulationState, GivenInitialDensityMustBeFiniteAndPositive) {
+  for (const double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    testing::State s =
+        testing::lattice_state(1.0, 1.0, 0.1, testing::taylor_green, 0.0, Lattice::square, 1.3);
+    s.params.fluid.density = DensityMethod::continuity;
+    s.params.fluid.initial_density = InitialDensity::given;
+    std::fill(s.particles.density.begin(), s.particles.density.end(), 1.01);
+    const Simulation kept(s.params, s.particles);
+    for (const double rho : kept.particles().density)
+      EXPECT_EQ(rho, 1.01);
+    s.particles.density[7] = bad;
+    EXPECT_THROW(Simulation(s.params, s.particles), std::invalid_argument) << bad;
+  }
+}
+
 TEST(SimulationState, SmoothingLengthGivingTooManyCellsIsRefused) {
   testing::State s = viscous_state(Integrator::leapfrog, DensityMethod::summation);
   const SimulationState good = Simulation(s.params, s.particles).state();

@@ -166,8 +166,9 @@ def tg_shifting(runner, cfg, outdir):
 
 
 # Kernels and density diffusion (docs/NUMERICS.md "Kernels", "Density diffusion") on the plain
-# scene's vortex, one --set list each, the default scene's method (shifting with the
-# Wendland C2 kernel) and delta+-SPH (that with continuity density and Antuono's diffusion).
+# scene's vortex, one --set list each, the previous default's method (shifting with the
+# Wendland C2 kernel and summation density) and the default scene's, delta+-SPH (that with
+# continuity density and Antuono's diffusion, from the exact pressure), also from rho0.
 # (name, label, scene, sets)
 WENDLAND2 = ["particles.kernel=wendland_c2", "particles.h_over_dx=2"]
 CONTINUITY = ["fluid.density=continuity"]
@@ -179,10 +180,12 @@ METHOD_VARIANTS = [
      WENDLAND2 + CONTINUITY + ["fluid.density_diffusion=molteni"]),
     ("c2_antuono", "Wendland C2 h/dx 2, continuity, Antuono diffusion 0.1", TG,
      WENDLAND2 + CONTINUITY + ["fluid.density_diffusion=antuono"]),
-    ("default", "shifting A 3 + Wendland C2 h/dx 2, jitter 0.05 (taylor_green.toml)",
-     SCENES / "taylor_green.toml", []),
-    ("delta_plus", "delta+-SPH: the default + continuity, Antuono diffusion 0.1, R 0.5 "
-     "(taylor_green_delta_plus.toml)", SCENES / "taylor_green_delta_plus.toml", []),
+    ("shifted_c2", "shifting A 3 + Wendland C2 h/dx 2, jitter 0.05, summation density "
+     "(the default until 2026-12)", TG_SHIFTED, ["particles.kernel=wendland_c2"]),
+    ("default_rest", "the default, its density started at rho0 (not the exact pressure's)",
+     SCENES / "taylor_green.toml", ["fluid.initial_density=rest", 'initial.density=""']),
+    ("default", "delta+-SPH: shifting, Wendland C2, continuity + Antuono diffusion 0.1, R 1, "
+     "from the exact pressure (taylor_green.toml)", SCENES / "taylor_green.toml", []),
 ]
 
 
@@ -479,7 +482,9 @@ STABILITY_METHODS = {
     "Wendland C2 h/dx 2": (TG, ["particles.kernel=\"wendland_c2\"", "particles.h_over_dx=2.0"]),
     "continuity + Molteni diffusion": (TG, ["fluid.density=\"continuity\"", "fluid.initial_density=\"rest\"",
                                             "fluid.density_diffusion=\"molteni\""]),
-    "default (shifting, Wendland C2)": (SCENES / "taylor_green.toml", []),
+    "shifting, Wendland C2, summation (the default until 2026-12)":
+        (TG_SHIFTED, ["particles.kernel=\"wendland_c2\""]),
+    "default (delta+-SPH: shifting, continuity + Antuono diffusion)": (SCENES / "taylor_green.toml", []),
 }
 
 

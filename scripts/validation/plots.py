@@ -247,7 +247,7 @@ def work_precision():
         if xcol == "wall_s":
             # The kernels and the density diffusion (tg_methods.csv, leapfrog to t = 1 as here).
             for x, m in zip([x for x in rows("tg_methods.csv") if x["status"] == "completed"
-                             and np.isfinite(num(x["l1"]))], "XhpH<>8"):
+                             and np.isfinite(num(x["l1"]))], "XhpH<>8D"):
                 ax.loglog([num(x["wall_s"])], [num(x["l1"])], m, ms=9,
                           label=f"leapfrog, {x['label']} {x['n']}^2")
                 pts.append((num(x["wall_s"]), num(x["l1"])))

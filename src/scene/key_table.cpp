@@ -40,6 +40,7 @@ constexpr std::array initial_density_choices{
     Choice<InitialDensity>{"summation", InitialDensity::summation},
     Choice<InitialDensity>{"rest", InitialDensity::rest},
     Choice<InitialDensity>{"hydrostatic", InitialDensity::hydrostatic},
+    Choice<InitialDensity>{"expression", InitialDensity::given},
 };
 constexpr std::array kernel_choices{
     Choice<KernelKind>{"cubic_spline", KernelKind::cubic_spline},
@@ -562,12 +563,28 @@ std::vector<Key> domain_and_fluid_keys() {
   };
   // The core's rules that tie these to other keys (check_fields).
   at(keys, "fluid.gamma").rule += "; > 1 with tait";
-  at(keys, "fluid.initial_density").rule += "; not summation: only with continuity";
+  at(keys, "fluid.initial_density").rule +=
+      "; not summation: only with continuity; expression: needs initial.density";
   at(keys, "fluid.density_diffusion").rule += "; not none: only with continuity";
   // (sph::kMaxSteps) the time step these bound must reach t_end in at most 1e12 steps.
   at(keys, "fluid.sound_speed").rule += "; t_end / (cfl h / c) <= 1e12";
   at(keys, "fluid.viscosity.nu").rule += "; t_end / (0.125 h^2 / nu) <= 1e12";
   return keys;
+}
+
+/// initial.density: the continuity density's start, an expression; written only where set.
+Key initial_density_key() {
+  Key key = expression(
+      "initial.density", [](auto& s) -> auto& { return s.density; },
+      "finite and > 0 at every particle; only with fluid.initial_density = \"expression\"",
+      "mass/length^2",
+      "rho(x, y) at t = 0 at each particle's position (continuity density), e.g. the density "
+      "of a known pressure field; \"\" = none");
+  key.write = [](const Scene& scene) -> std::optional<std::string> {
+    if (scene.density.empty()) return std::nullopt;
+    return toml_string(scene.density);
+  };
+  return key;
 }
 
 std::vector<Key> particle_keys() {
@@ -601,6 +618,7 @@ std::vector<Key> particle_keys() {
       expression(
           "initial.v", [](auto& s) -> auto& { return s.velocity_v; }, "finite at every site",
           "length/time", "y-velocity v(x, y)"),
+      initial_density_key(),
   };
 }
 

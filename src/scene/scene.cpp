@@ -281,6 +281,19 @@ std::vector<WallPoint> scene_wall_points(const Scene& scene, const FillFunction&
                                       scene.wall_layers);
 }
 
+/// initial.density and fluid.initial_density = "expression" come together.
+void check_initial_density(const SceneReader& reader, const Scene& scene) {
+  const bool given = scene.sim.fluid.initial_density == sph::InitialDensity::given;
+  if (given && scene.density.empty()) {
+    reader.fail("fluid.initial_density",
+                "\"expression\" needs initial.density, the density rho(x, y) to start from");
+  }
+  if (!given && !scene.density.empty()) {
+    reader.fail("initial.density",
+                "is read only with fluid.initial_density = \"expression\" (continuity density)");
+  }
+}
+
 /// Walks the lattice once: the fill must select a site, and the fill and velocity must be
 /// finite at every filled site. Builds one particle only (the fill says yes once); the
 /// smoothing length comes from the same call, so it is the one make_particles will set.
@@ -288,6 +301,9 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
   const auto fill = compile(reader, "particles.fill", scene.fill, scene.sim.domain);
   const auto u = compile(reader, "initial.u", scene.velocity_u, scene.sim.domain);
   const auto v = compile(reader, "initial.v", scene.velocity_v, scene.sim.domain);
+  const auto rho = scene.density.empty()
+                       ? nullptr
+                       : compile(reader, "initial.density", scene.density, scene.sim.domain);
   if (!scene.output.dye.empty())
     (void)compile(reader, "output.dye", scene.output.dye, scene.sim.domain);
   std::shared_ptr<Expression> region;
@@ -316,6 +332,12 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
     problem.emplace(std::string(key), "evaluates to " + number_text(value) + " at (x, y) = (" +
                                           number_text(x) + ", " + number_text(y) + ")");
   };
+  const auto positive = [&](std::string_view key, double value, double x, double y) {
+    if ((std::isfinite(value) && value > 0.0) || problem) return;
+    problem.emplace(std::string(key), "evaluates to " + number_text(value) + " at (x, y) = (" +
+                                          number_text(x) + ", " + number_text(y) +
+                                          "): a density must be finite and > 0");
+  };
   const FillFunction counting_fill = [&](double x, double y) {
     const double inside = (*fill)(x, y);
     note("particles.fill", inside, x, y);
@@ -323,6 +345,7 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
     if (!clear(x, y)) return false;
     note("initial.u", (*u)(x, y), x, y);
     note("initial.v", (*v)(x, y), x, y);
+    if (rho) positive("initial.density", (*rho)(x, y), x, y);
     return selected++ == 0;
   };
   const VelocityFunction no_velocity = [](double, double) { return std::array<double, 2>{}; };
@@ -475,6 +498,7 @@ Scene read_scene(const SceneReader& reader, const std::filesystem::path& file,
   } catch (const sph::ParamError& error) {
     fail_at_field(reader, error);
   }
+  check_initial_density(reader, scene);
   check_wall_model(reader, scene);
   check_wall_counts(reader, scene);
   check_box(reader, scene, layout);
@@ -594,6 +618,22 @@ sph::Particles make_particles(Scene& scene) {
                              number_text(particles.x[i]) + ", " + number_text(particles.y[i]) +
                              ")");
       }
+    }
+  }
+  if (!scene.density.empty()) {
+    // The continuity density's start (fluid.initial_density = "expression") at each fluid
+    // particle's place, jitter included; the Simulation keeps it.
+    const auto rho = compile_shared("initial.density", scene.density);
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      if (particles.kind[i] != sph::ParticleKind::fluid) continue;
+      const double value = (*rho)(particles.x[i], particles.y[i]);
+      if (!(std::isfinite(value) && value > 0.0)) {
+        throw SceneError(file, "initial.density",
+                         "evaluates to " + number_text(value) + " at (x, y) = (" +
+                             number_text(particles.x[i]) + ", " + number_text(particles.y[i]) +
+                             "): a density must be finite and > 0");
+      }
+      particles.density[i] = value;
     }
   }
   // Jitter moves particles off the sites load_scene checked: check again where they are.

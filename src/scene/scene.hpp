@@ -58,6 +58,8 @@ struct Scene {
   std::string fill = "1";        ///< muParser expression in x, y; fluid where it is != 0
   std::string velocity_u = "0";  ///< muParser expression for the initial u(x, y) [length/time]
   std::string velocity_v = "0";  ///< muParser expression for the initial v(x, y) [length/time]
+  std::string density;           ///< muParser expression for the initial rho(x, y) with
+                                 ///< fluid.initial_density = "expression"; "" = none
   sph::WallLayout walls;         ///< where wall particles go; their force is sim.walls
   int wall_layers = 0;           ///< generalised walls: layers beyond each walled edge
   std::string wall_region;       ///< muParser expression; walls on the outline of where it is

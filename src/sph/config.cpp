@@ -47,6 +47,8 @@ std::string_view to_string(InitialDensity v) {
       return "rest";
     case InitialDensity::hydrostatic:
       return "hydrostatic";
+    case InitialDensity::given:
+      return "expression";
   }
   return "unknown";
 }

@@ -89,6 +89,7 @@ enum class InitialDensity {
   rest,         ///< rho0 everywhere
   hydrostatic,  ///< p(rho) - p(rho0) = rho0 |g| d, d the depth below the highest fluid particle
                 ///< (with generalised walls: below the surface dx/2 above it)
+  given,        ///< the fluid particles' own densities, as passed in (a scene's initial.density)
 };
 
 /// Density diffusion in the continuity equation (delta-SPH), docs/NUMERICS.md "Density

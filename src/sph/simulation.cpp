@@ -9,6 +9,7 @@
 
 #include "forces.hpp"
 #include "neighbor_grid.hpp"
+#include "pair_sweeps.hpp"
 #include "shifting.hpp"
 #include "walls.hpp"
 
@@ -88,6 +89,7 @@ struct Simulation::Impl {
 
   // State at the start of a multi-stage step.
   std::vector<double> x0, y0, vx0, vy0, density0, ax0, ay0, density_rate0;
+  std::vector<double> sum_scratch;  ///< volume_weighted_summation()'s S_i
 
   std::string divergence;
   std::size_t fluid = 0;       ///< particles [0, fluid) are fluid, the rest walls
@@ -133,6 +135,16 @@ struct Simulation::Impl {
           break;
         case InitialDensity::hydrostatic:
           hydrostatic_density();
+          break;
+        case InitialDensity::given:
+          for (std::size_t i = 0; i < fluid; ++i) {
+            const double rho = state.particles.density[i];
+            if (!(std::isfinite(rho) && rho > 0.0)) {
+              throw std::invalid_argument(
+                  "fluid.initial_density: a given initial density must be finite and > 0 at "
+                  "every fluid particle");
+            }
+          }
           break;
       }
     }
@@ -269,12 +281,64 @@ struct Simulation::Impl {
   /// cell order. With `half_step_too`, leapfrog's v(n+1/2) in (vx0, vy0) is corrected as
   /// well (sorted along, being one of the integrator's copies). Its pointers are taken
   /// only after the sort, which swaps every array's buffer with the scratch.
+  ///
+  /// With continuity density the shift moves positions only, and the particles keep their
+  /// densities, except for one uniform change: reordering the particles lowers their mean
+  /// summation density (S-11), at second order in the disorder the shift removes, which
+  /// the integrated density would not see (its mean would rise with every shift: +0.24 %
+  /// per 0.5 time units on the default vortex, so the pressure's mean by c^2 times that).
+  /// So the shift's change of the volume-weighted mean summation density,
+  ///   c = [sum_i V_i S_i(after) - sum_i V_i S_i(before)] / sum_i V_i,   V_i = m_i / rho_i,
+  /// is added to every particle's density; the particle-scale part of S_i's change, the
+  /// noise the integrated density is free of, is not (docs/NUMERICS.md "Particle shifting").
   void shift(double dt, bool half_step_too = false) {
     if (!params.shifting.active()) return;
     wrap_positions();
     build_grid_and_sort(/*everything=*/true);
+    const bool track = continuity();
+    const double before = track ? volume_weighted_summation() : 0.0;
     shifter.apply(state.particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
                   half_step_too ? vy0.data() : nullptr);
+    if (!track) return;
+    // A new grid: on the old one a pair the stencil does not reach (in cells a cell width
+    // >= 2h apart) may have come within 2h - 2 max_shift h.
+    wrap_positions();
+    build_grid_and_sort(/*everything=*/true);
+    const double after = volume_weighted_summation();
+    double volume = 0.0;  // serial, in cell order: deterministic
+    for (std::size_t i = 0; i < fluid; ++i)
+      volume += state.particles.mass[i] / state.particles.density[i];
+    const double change = (after - before) / volume;
+    // Leapfrog's rho(n+1/2) in density0 as well: the kick after the evaluation starts from it.
+    const bool half_density = density0.size() >= fluid;
+    double* rho = state.particles.density.data();
+    double* rho_half = density0.data();
+    for_each_index(fluid, threads, [&](std::size_t i) {
+      rho[i] += change;
+      if (half_density) rho_half[i] += change;
+    });
+  }
+
+  /// sum_i V_i S_i over the fluid, S_i = sum_j m_j W_ij (S-11, self term included) on the
+  /// current grid, V_i = m_i / rho_i of the current densities: serial sum in cell order.
+  double volume_weighted_summation() {
+    const Particles& p = state.particles;
+    sum_scratch.assign(p.mass.begin(), p.mass.begin() + static_cast<std::ptrdiff_t>(fluid));
+    const double h = model.kernel.smoothing_length();
+    sweeps::density_pairs({.grid = &grid,
+                           .threads = threads,
+                           .smoothing_length = h,
+                           .x = p.x.data(),
+                           .y = p.y.data(),
+                           .mass = p.mass.data(),
+                           .sum = sum_scratch.data(),
+                           .uniform = false,
+                           .kernel = model.kernel.kind()});
+    const double norm = model.kernel.sigma() / (h * h);
+    double total = 0.0;
+    for (std::size_t i = 0; i < fluid; ++i)
+      total += p.mass[i] / p.density[i] * (norm * sum_scratch[i]);
+    return total;
   }
 
   double courant_dt() const {
