@@ -104,9 +104,20 @@ def main():
                              f"taylor_green_shifted.toml{'' if r['variant'] == 'shifted' else ' with one change'}",
                        ke=r["ke_ratio"], l1=r["l1"], wall=r["wall_s"], ev="")
                   for r in shf if int(r["n"]) == n0 and num(r["t"]) == t0 and r["status"] == "completed"]
+        # The kernels-and-diffusion runs (tg_methods.csv: leapfrog, each scene's cfl), the
+        # default scene among them, at their first time.
+        meth0 = [r for r in rows("tg_methods.csv") if int(r["n"]) == n0 and num(r["t_first"]) == t0
+                 and r["status"] == "completed"]
+        cands += [dict(label=f"leapfrog, {r['label']}", ke=r["ke_ratio_first"], l1=r["l1_first"], wall=r["wall_s"],
+                       ev="") for r in meth0]
         cands = [c for c in cands if not math.isnan(num(c["l1"]))]
         best = min(cands, key=lambda c: num(c["l1"])) if cands else None
-        body = [[f"default scene ({d['integrator']}, cfl {d['cfl']}, h/dx {d['h_over_dx']}, {d['eos']})", f(d["ke_ratio"], 4), f(d["l1"]), ""]]
+        body = [[f"the assignment's plain method (taylor_green_plain.toml: {d['integrator']}, cfl {d['cfl']}, "
+                 f"h/dx {d['h_over_dx']}, {d['eos']})", f(d["ke_ratio"], 4), f(d["l1"]), ""]]
+        default = next((r for r in meth0 if r["variant"] == "default"), None)
+        if default:
+            body.append([f"the default scene: {default['label']}", f(default["ke_ratio_first"], 4),
+                         f(default["l1_first"]), ""])
         if best:
             body.append([f"best of the runs here: {best['label']}", f(best["ke"], 4), f(best["l1"]), ""])
         for r in py:
