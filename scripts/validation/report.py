@@ -180,8 +180,9 @@ def main():
         w("## 1b. Viscous Taylor-Green vortex (Re = 100)\n")
         w(f"`taylor_green_viscous.toml`: the field of section 1 with the laminar viscosity of Morris, Fox & Zhu (1997), "
           f"nu = {f(nu)} (Re = U L / nu = {f(1 / nu)}), an exact Navier-Stokes solution u(t) = u(0) e^(-8 pi^2 nu t): KE "
-          f"decays at the rate 16 pi^2 nu = {f(16 * math.pi ** 2 * nu, 4)}. Method as `taylor_green.toml` (Wendland C2 "
-          "h/dx 2, hex, particle shifting A = 3), no artificial viscosity. Rate = least-squares slope of -ln KE over every "
+          f"decays at the rate 16 pi^2 nu = {f(16 * math.pi ** 2 * nu, 4)}. Method: summation density, Wendland C2 "
+          "h/dx 2, hex, particle shifting A = 3 (the default scene's until 2026-12; the scene's comments give the "
+          "measured delta+-SPH alternative), no artificial viscosity. Rate = least-squares slope of -ln KE over every "
           "step; L1 as in section 1 against the decayed exact field; energy drift = (E(t) - E(0)) / KE(0) of the total "
           "energy (dissipation counted; shifting is not conservative). Goals (issue 12): rate within 1 % at 50^2 and "
           "100^2; L1 falling at order >= 1.\n")
