@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -174,6 +175,21 @@ TEST(DensityDiffusion, HydrostaticFormLeavesAHydrostaticColumnAlone) {
   EXPECT_LE(max_abs(diffusion_of(s, DensityDiffusion::antuono)), 1e-10 * plain);
 }
 
+/// The diffusion's internal-energy rate sum_i m_i P_i D_i (P = (p - pb) / rho^2 = du/drho)
+/// for the rates d of diffusion_of(), and the sum of its terms' magnitudes (the scale).
+std::array<double, 2> internal_energy_rate(const testing::State& s, const std::vector<double>& d) {
+  const EquationOfStateModel eos(s.params.fluid);
+  double power = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double rho = s.particles.density[i];
+    const double term =
+        s.particles.mass[i] * (eos.pressure(rho) - eos.background_pressure()) / (rho * rho) * d[i];
+    power += term;
+    scale += std::abs(term);
+  }
+  return {power, scale};
+}
+
 // Energy: the diffusion changes the internal energy sum_i m_i u(rho_i) at the rate
 // sum_i m_i (p_i - pb) / rho_i^2 D_i; the heating rate (integrated into dissipated_energy,
 // which total_energy includes) gains minus that rate, so total_energy stays conserved.
@@ -187,18 +203,9 @@ TEST(DensityDiffusion, HeatingAccountsForTheInternalEnergyItChanges) {
     // the mass balance (measured 6e-16 of a scale of 55) and could not tell a missing term.
     s.params.fluid.eos = EquationOfState::tait;
     s.params.fluid.gamma = 7.0;
-    const std::vector<double> d = diffusion_of(s, form);
     const Rates on = evaluate(s, form);
     EXPECT_EQ(evaluate(s, DensityDiffusion::none).heating, 0.0);
-    const EquationOfStateModel eos(s.params.fluid);
-    double power = 0.0, scale = 0.0;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      const double rho = s.particles.density[i];
-      const double term = s.particles.mass[i] * (eos.pressure(rho) - eos.background_pressure()) /
-                          (rho * rho) * d[i];
-      power += term;
-      scale += std::abs(term);
-    }
+    const auto [power, scale] = internal_energy_rate(s, diffusion_of(s, form));
     EXPECT_GT(std::abs(power), 1e-3 * scale) << to_string(form);  // a total that can fail
     EXPECT_NEAR(on.heating, -power, 1e-12 * scale) << to_string(form);
   }
@@ -223,17 +230,9 @@ TEST(DensityDiffusion, HeatingWithViscosityAddsTheViscousHeating) {
       s.params.fluid.viscosity.alpha = viscous.alpha;
       s.params.fluid.viscosity.beta = viscous.beta;
       s.params.fluid.viscosity.kinematic = viscous.nu;
-      const std::vector<double> d = diffusion_of(s, form);
       const double viscous_heating = evaluate(s, DensityDiffusion::none).heating;
-      const EquationOfStateModel eos(s.params.fluid);
-      double power = 0.0, scale = std::abs(viscous_heating);
-      for (std::size_t i = 0; i < d.size(); ++i) {
-        const double rho = s.particles.density[i];
-        const double term = s.particles.mass[i] * (eos.pressure(rho) - eos.background_pressure()) /
-                            (rho * rho) * d[i];
-        power += term;
-        scale += std::abs(term);
-      }
+      const auto [power, terms] = internal_energy_rate(s, diffusion_of(s, form));
+      const double scale = std::abs(viscous_heating) + terms;
       SCOPED_TRACE(::testing::Message()
                    << to_string(form) << ", alpha " << viscous.alpha << ", nu " << viscous.nu);
       EXPECT_GT(viscous_heating, 1e-3 * scale);  // the viscosity heats: a sum that can fail

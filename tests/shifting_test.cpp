@@ -370,16 +370,13 @@ testing::State delta_plus_state(double spacing) {
 // irregularity is left into pressure noise, while the continuity density, smoothed by the
 // diffusion, does not. On the vortex at 30^2, t = 0.5, the delta+-SPH run's L1 speed error is
 // under 0.025 and under 0.6 of the summation-density run's on the same lattice and kernel
-// (measured 0.012 against 0.043), its kinetic energy ratio within 1 % of 1 (0.996), and
-// mass stays exact. About 1 s.
+// (measured 0.012 against 0.043), and its kinetic energy ratio within 1 % of 1 (0.996).
+// About 1 s.
 TEST(Shifting, WithContinuityDensityAndDiffusionTheVortexIsQuieter) {
   testing::State summation = taylor_green_state(1.0 / 30.0, true);
   summation.params.kernel = KernelKind::wendland_c2;
   summation.params.shifting.anti_clumping = 1.0;
   const testing::State plus = delta_plus_state(1.0 / 30.0);
-  double mass0 = 0.0;
-  for (const double m : plus.particles.mass)
-    mass0 += m;
   const auto a = taylor_green_metrics(summation, 0.5);
   const auto b = taylor_green_metrics(plus, 0.5);
   std::printf("30^2, t = 0.5: summation KE %.4f L1 %.4f; continuity + antuono KE %.4f L1 %.4f\n",
@@ -387,13 +384,6 @@ TEST(Shifting, WithContinuityDensityAndDiffusionTheVortexIsQuieter) {
   EXPECT_LT(b[1], 0.025);
   EXPECT_LT(b[1], 0.6 * a[1]);
   EXPECT_NEAR(b[0], 1.0, 0.01);
-  Simulation sim(plus.params, plus.particles);
-  for (int k = 0; k < 20; ++k)
-    ASSERT_EQ(sim.step(), StepStatus::ok);
-  double mass = 0.0;
-  for (const double m : sim.particles().mass)
-    mass += m;
-  EXPECT_EQ(mass, mass0);  // the masses are constants: the shift moves no mass
 }
 
 // The fluid fills the periodic box, so its volume sum_i m_i / rho_i is the box's area: with

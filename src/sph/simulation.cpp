@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -90,6 +91,12 @@ struct Simulation::Impl {
   // State at the start of a multi-stage step.
   std::vector<double> x0, y0, vx0, vy0, density0, ax0, ay0, density_rate0;
   std::vector<double> sum_scratch;  ///< volume_weighted_summation()'s S_i
+  /// volume_weighted_summation()'s two sums.
+  struct VolumeSums {
+    double summation = 0.0, volume = 0.0;
+  };
+  /// Set by shift() with continuity density, taken by the evaluation that follows it.
+  std::optional<VolumeSums> shift_before;
 
   std::string divergence;
   std::size_t fluid = 0;       ///< particles [0, fluid) are fluid, the rest walls
@@ -270,6 +277,7 @@ struct Simulation::Impl {
   void evaluate() {
     wrap_positions();
     build_grid_and_sort();
+    if (shift_before) apply_shift_density();
     // Summation density is recomputed at every evaluation; continuity density only
     // updates the pressure.
     state.heating_rate = evaluator.evaluate(state.particles, grid);
@@ -291,37 +299,40 @@ struct Simulation::Impl {
   ///   c = [sum_i V_i S_i(after) - sum_i V_i S_i(before)] / sum_i V_i,   V_i = m_i / rho_i,
   /// is added to every particle's density; the particle-scale part of S_i's change, the
   /// noise the integrated density is free of, is not (docs/NUMERICS.md "Particle shifting").
+  /// The sums before the shift are taken here, those after it by the evaluation that
+  /// follows every shift, on the grid it builds at the shifted positions anyway
+  /// (apply_shift_density).
   void shift(double dt, bool half_step_too = false) {
     if (!params.shifting.active()) return;
     wrap_positions();
     build_grid_and_sort(/*everything=*/true);
-    const bool track = continuity();
-    const double before = track ? volume_weighted_summation() : 0.0;
+    if (continuity()) shift_before = volume_weighted_summation();
     shifter.apply(state.particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
                   half_step_too ? vy0.data() : nullptr);
-    if (!track) return;
-    // A new grid: on the old one a pair the stencil does not reach (in cells a cell width
-    // >= 2h apart) may have come within 2h - 2 max_shift h.
-    wrap_positions();
-    build_grid_and_sort(/*everything=*/true);
-    const double after = volume_weighted_summation();
-    double volume = 0.0;  // serial, in cell order: deterministic
-    for (std::size_t i = 0; i < fluid; ++i)
-      volume += state.particles.mass[i] / state.particles.density[i];
-    const double change = (after - before) / volume;
-    // Leapfrog's rho(n+1/2) in density0 as well: the kick after the evaluation starts from it.
-    const bool half_density = density0.size() >= fluid;
+  }
+
+  /// shift()'s mean density change, at the shifted positions on evaluate()'s new grid (on
+  /// the shift's own grid a pair its stencil does not reach, in cells a cell width >= 2h
+  /// apart, may have come within 2h - 2 max_shift h).
+  void apply_shift_density() {
+    const VolumeSums after = volume_weighted_summation();
+    const double change = (after.summation - shift_before->summation) / shift_before->volume;
+    shift_before.reset();
+    // density0 as well where the integrator keeps one: leapfrog's rho(n+1/2), from which the
+    // kick after the evaluation starts (predictor-corrector's rho(n) there is not read again).
+    const bool copy = density0.size() >= fluid;
     double* rho = state.particles.density.data();
-    double* rho_half = density0.data();
+    double* rho_copy = density0.data();
     for_each_index(fluid, threads, [&](std::size_t i) {
       rho[i] += change;
-      if (half_density) rho_half[i] += change;
+      if (copy) rho_copy[i] += change;
     });
   }
 
-  /// sum_i V_i S_i over the fluid, S_i = sum_j m_j W_ij (S-11, self term included) on the
-  /// current grid, V_i = m_i / rho_i of the current densities: serial sum in cell order.
-  double volume_weighted_summation() {
+  /// sum_i V_i S_i and sum_i V_i over the fluid, S_i = sum_j m_j W_ij (S-11, self term
+  /// included) on the current grid, V_i = m_i / rho_i of the current densities: serial sums
+  /// in cell order (the same for any thread count).
+  VolumeSums volume_weighted_summation() {
     const Particles& p = state.particles;
     sum_scratch.assign(p.mass.begin(), p.mass.begin() + static_cast<std::ptrdiff_t>(fluid));
     const double h = model.kernel.smoothing_length();
@@ -335,10 +346,13 @@ struct Simulation::Impl {
                            .uniform = false,
                            .kernel = model.kernel.kind()});
     const double norm = model.kernel.sigma() / (h * h);
-    double total = 0.0;
-    for (std::size_t i = 0; i < fluid; ++i)
-      total += p.mass[i] / p.density[i] * (norm * sum_scratch[i]);
-    return total;
+    VolumeSums sums;
+    for (std::size_t i = 0; i < fluid; ++i) {
+      const double volume = p.mass[i] / p.density[i];
+      sums.summation += volume * (norm * sum_scratch[i]);
+      sums.volume += volume;
+    }
+    return sums;
   }
 
   double courant_dt() const {
