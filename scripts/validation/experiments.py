@@ -973,52 +973,75 @@ def cavity_lines(dumps, h):
     return u, v
 
 
+# Ghia et al.'s Re = 1000 with lid_driven_cavity.toml (Re = 100): nu = U L / Re.
+CAVITY_NU = {100: None, 1000: 0.001}
+
+
 def cavity(runner, cfg, outdir):
-    """lid_driven_cavity.toml (Re = 100) at each resolution to cav_t_end: u along x = 0.5 and
-    v along y = 0.5 at the points of Ghia et al. (1982), Shepard-interpolated from the fluid
-    particles with the Wendland C2 kernel at h = dx (PySPH's cavity example interpolates at
-    its particles' h, also dx; the scene's h = 2 dx would smooth the lid's boundary layer,
-    which is 2 .. 3 dx thick at 50^2) and averaged over the dumps of the last time unit
-    (PySPH's example averages its last outputs likewise), and the RMS deviation from Ghia's
-    values over both lines."""
-    t_end = cfg["cav_t_end"]
-    specs = []
-    for n in cfg["cav_n"]:
-        dt = 0.25 * (2.0 / n) / 10.0
-        specs.append((f"n{n}", CAVITY, dict(sets=[spacing(n), "output.csv_every=10"], t_end=t_end,
-                                            dump_every=max(1, round(0.25 / dt)))))
-    runs = runner.run_many("cavity", specs)
-    write_cavity(outdir, [(f"sph2d n{n}", n, runs[f"n{n}"]) for n in cfg["cav_n"]], t_end)
+    """lid_driven_cavity.toml at Re = 100 (each cav_n, to cav_t_end) and at Re = 1000 (the same
+    scene with nu = 0.001, each cav1000_n, to cav1000_t_end): u along x = 0.5 and v along
+    y = 0.5 at the points of Ghia et al. (1982), Shepard-interpolated from the fluid particles
+    with the Wendland C2 kernel at h = dx (PySPH's cavity example interpolates at its
+    particles' h, also dx; the scene's h = 2 dx would smooth the lid's boundary layer, which
+    is 2 .. 3 dx thick at 50^2) and averaged over the dumps of the last cav_average
+    (cav1000_average) time units (PySPH's example averages its last outputs likewise), and
+    the RMS deviation from Ghia's values over both lines. Re = 1000 spins up for about 30
+    time units before its centre lines settle (measured at 100^2: RMS 0.18 at t = 8 .. 10,
+    0.078 at 20 .. 22, 0.061 from 28 .. 30 on), so it runs to 40 and averages 35 .. 40."""
+    specs, cases = [], []
+    for re, ns, t_end, window, every in (
+            (100, cfg["cav_n"], cfg["cav_t_end"], cfg["cav_average"], 0.25),
+            (1000, cfg["cav1000_n"], cfg["cav1000_t_end"], cfg["cav1000_average"], 0.5)):
+        for n in ns:
+            dt = 0.25 * (2.0 / n) / 10.0
+            sets = [spacing(n), "output.csv_every=10"]
+            if CAVITY_NU[re] is not None:
+                sets.append(f"fluid.viscosity.nu={CAVITY_NU[re]!r}")
+            name = f"n{n}" if re == 100 else f"re{re}_n{n}"
+            # cost: particles (n^2) x steps (t_end / dt)
+            # dumps every `every` time units, at steps with a CSV row (which gives their time)
+            dump_every = 10 * max(1, round(every / dt / 10))
+            specs.append((n ** 2 * t_end / dt, (name, CAVITY, dict(sets=sets, t_end=t_end, dump_every=dump_every))))
+            cases.append((f"sph2d n{n}" if re == 100 else f"sph2d n{n} Re {re}", n, re, t_end, window, name))
+    # the longest runs first, so that the others fill the remaining jobs beside them
+    runs = runner.run_many("cavity", [spec for _, spec in sorted(specs, key=lambda c: -c[0])])
+    write_cavity(outdir, [(label, n, re, t_end, window, runs[name]) for label, n, re, t_end, window, name in cases])
 
 
-def write_cavity(outdir, cases, t_end, extra_rows=(), extra_lines=()):
+def write_cavity(outdir, cases, extra_rows=(), extra_lines=()):
     g = ghia()
     rows, lines = list(extra_rows), list(extra_lines)
-    for label, n, r in cases:
-        row = dict(code=label, n=n, re=100, t=t_end, status=r.status, wall_s=r.wall)
+    for label, n, re, t_end, window, r in cases:
+        row = dict(code=label, n=n, re=re, t=t_end, status=r.status, wall_s=r.wall)
         if r.status == "completed":
             d = r.diag
             step_time = dict(zip(d["step"].astype(int), d["time"]))
             late = [load_dump(p) for s, p in sorted(r.dumps().items())
-                    if step_time.get(s, -1) >= t_end - 1.0 - 1e-9]
+                    if step_time.get(s, -1) >= t_end - window - 1e-9]
             u, v = cavity_lines(late, 1.0 / n)
-            eu, ev = u - g["u"][1][100], v - g["v"][1][100]
+            eu, ev = u - g["u"][1][re], v - g["v"][1][re]
             row.update(rms_u=float(np.sqrt(np.mean(eu ** 2))), rms_v=float(np.sqrt(np.mean(ev ** 2))),
-                       rms=float(np.sqrt(np.mean(np.concatenate([eu, ev]) ** 2))), dumps_averaged=len(late))
-            lines += [dict(code=label, line="u", coordinate=float(c), value=float(x)) for c, x in zip(g["u"][0], u)]
-            lines += [dict(code=label, line="v", coordinate=float(c), value=float(x)) for c, x in zip(g["v"][0], v)]
+                       rms=float(np.sqrt(np.mean(np.concatenate([eu, ev]) ** 2))), dumps_averaged=len(late),
+                       note=f"averaged over t = {t_end - window:g} .. {t_end:g}")
+            lines += [dict(code=label, re=re, line="u", coordinate=float(c), value=float(x))
+                      for c, x in zip(g["u"][0], u)]
+            lines += [dict(code=label, re=re, line="v", coordinate=float(c), value=float(x))
+                      for c, x in zip(g["v"][0], v)]
         rows.append(row)
     write_csv(outdir / "cavity.csv", rows, ["code", "n", "re", "t", "rms_u", "rms_v", "rms", "dumps_averaged",
                                            "status", "wall_s", "note"])
-    write_csv(outdir / "cavity_lines.csv", lines, ["code", "line", "coordinate", "value"])
+    write_csv(outdir / "cavity_lines.csv", lines, ["code", "re", "line", "coordinate", "value"])
 
 
 def pysph_cavity(runner, cfg, outdir, python):
-    """PySPH's own pysph.examples.cavity (Re = 100, its TVF scheme of Adami et al. 2013) at
-    cav_n = 50, to cav_t_end: its centre lines (its post-processing averages the last
-    outputs' interpolated velocities) at Ghia's points, and the RMS deviation; written
-    beside sph2d's in cavity.csv / cavity_lines.csv (cavity() must have run)."""
+    """PySPH's own pysph.examples.cavity (its TVF scheme of Adami et al. 2013) at n = 50:
+    Re = 100 to cav_t_end and, where cav1000_n is set, Re = 1000 (--re 1000) to
+    cav1000_t_end, both at once: its centre lines (its post-processing averages the last
+    outputs' interpolated velocities) at Ghia's points, and the RMS deviation; written beside
+    sph2d's in cavity.csv / cavity_lines.csv (cavity() must have run)."""
     import subprocess
+    import time
+    from concurrent.futures import ThreadPoolExecutor
     from common import display_command, read_csv
     reason = pysph_status(python)
     base_rows = read_csv(outdir / "cavity.csv") if (outdir / "cavity.csv").exists() else []
@@ -1028,32 +1051,45 @@ def pysph_cavity(runner, cfg, outdir, python):
         write_csv(outdir / "cavity.csv", base_rows + [dict(code="pysph tvf", status="unavailable", note=reason)],
                   fields)
         return
-    n, t_end = 50, cfg["cav_t_end"]
-    out = runner.workdir / "pysph_cavity" / f"tvf_n{n}"
-    c = [python, "-m", "pysph.examples.cavity", "--nx", str(n), "--tf", repr(t_end), "-d", str(out), "-q"]
-    runner.commands.append(("pysph_cavity", display_command(c)))
-    import time
-    start = time.time()
-    p = subprocess.run(c, capture_output=True, text=True)
-    row = dict(code="pysph tvf", n=n, re=100, t=t_end, wall_s=time.time() - start)
-    lines = []
-    if p.returncode != 0:
-        row.update(status="failed", note=(p.stderr.strip().splitlines() or ["?"])[-1])
-    else:
-        res = np.load(out / "results.npz")
-        x = res["x"]
-        g = ghia()
-        u = np.interp(g["u"][0], x, res["u_c"])
-        v = np.interp(g["v"][0], x, res["v_c"])
-        eu, ev = u - g["u"][1][100], v - g["v"][1][100]
-        row.update(status="completed", rms_u=float(np.sqrt(np.mean(eu ** 2))), rms_v=float(np.sqrt(np.mean(ev ** 2))),
-                   rms=float(np.sqrt(np.mean(np.concatenate([eu, ev]) ** 2))),
-                   note="pysph.examples.cavity (tvf), its own centre-line average")
-        lines += [dict(code="pysph tvf", line="u", coordinate=float(cc), value=float(val)) for cc, val in zip(g["u"][0], u)]
-        lines += [dict(code="pysph tvf", line="v", coordinate=float(cc), value=float(val)) for cc, val in zip(g["v"][0], v)]
-    runner.log("  pysph_cavity: 1 run")
-    write_csv(outdir / "cavity.csv", base_rows + [row], fields)
-    write_csv(outdir / "cavity_lines.csv", base_lines + lines, ["code", "line", "coordinate", "value"])
+    n = 50
+    cases = [(100, cfg["cav_t_end"])] + ([(1000, cfg["cav1000_t_end"])] if cfg["cav1000_n"] else [])
+    g = ghia()
+
+    def one(case):
+        re, t_end = case
+        out = runner.workdir / "pysph_cavity" / f"tvf_re{re}_n{n}"
+        c = [python, "-m", "pysph.examples.cavity", "--nx", str(n), "--re", str(re), "--tf", repr(t_end),
+             "-d", str(out), "-q"]
+        runner.commands.append(("pysph_cavity", display_command(c)))
+        start = time.time()
+        p = subprocess.run(c, capture_output=True, text=True)
+        code = "pysph tvf" if re == 100 else f"pysph tvf Re {re}"
+        row = dict(code=code, n=n, re=re, t=t_end, wall_s=time.time() - start)
+        lines = []
+        if p.returncode != 0:
+            row.update(status="failed", note=(p.stderr.strip().splitlines() or ["?"])[-1])
+        else:
+            res = np.load(out / "results.npz")
+            x = res["x"]
+            u = np.interp(g["u"][0], x, res["u_c"])
+            v = np.interp(g["v"][0], x, res["v_c"])
+            eu, ev = u - g["u"][1][re], v - g["v"][1][re]
+            row.update(status="completed", rms_u=float(np.sqrt(np.mean(eu ** 2))),
+                       rms_v=float(np.sqrt(np.mean(ev ** 2))),
+                       rms=float(np.sqrt(np.mean(np.concatenate([eu, ev]) ** 2))),
+                       note="pysph.examples.cavity (tvf), its own centre-line average")
+            lines += [dict(code=code, re=re, line="u", coordinate=float(cc), value=float(val))
+                      for cc, val in zip(g["u"][0], u)]
+            lines += [dict(code=code, re=re, line="v", coordinate=float(cc), value=float(val))
+                      for cc, val in zip(g["v"][0], v)]
+        return row, lines
+
+    with ThreadPoolExecutor(max_workers=max(1, min(runner.jobs, len(cases)))) as pool:
+        results = list(pool.map(one, cases))
+    runner.log(f"  pysph_cavity: {len(cases)} runs")
+    write_csv(outdir / "cavity.csv", base_rows + [row for row, _ in results], fields)
+    write_csv(outdir / "cavity_lines.csv", base_lines + [x for _, lines in results for x in lines],
+              ["code", "re", "line", "coordinate", "value"])
 
 
 # PySPH's pysph.examples.poiseuille: its dx (1/60: 60 rows between walls 1 apart), nu and

@@ -265,11 +265,46 @@ def work_precision():
         save(fig, fname)
 
 
+def cavity_re1000(lines):
+    """The cavity's centre lines at Re = 1000 against Ghia et al. (1982)."""
+    if not lines:
+        return
+    ghia = read_csv(Path(__file__).resolve().parents[2] / "docs" / "validation" / "ghia_1982.csv")
+    fig, ax = plt.subplots(1, 2, figsize=(10.5, 4.6))
+    codes = []
+    for x in lines:
+        if x["code"] not in codes:
+            codes.append(x["code"])
+    for k, code in enumerate(codes):
+        for panel, line in ((0, "u"), (1, "v")):
+            xs = sorted([x for x in lines if x["code"] == code and x["line"] == line],
+                        key=lambda x: num(x["coordinate"]))
+            c, val = [num(x["coordinate"]) for x in xs], [num(x["value"]) for x in xs]
+            style = "s--" if code.startswith("pysph") else "-"
+            if panel == 0:
+                ax[0].plot(val, c, style, color=f"C{k}", ms=3, label=code)
+            else:
+                ax[1].plot(c, val, style, color=f"C{k}", ms=3, label=code)
+    gu = [x for x in ghia if x["line"] == "u"]
+    gv = [x for x in ghia if x["line"] == "v"]
+    ax[0].plot([num(x["re1000"]) for x in gu], [num(x["coordinate"]) for x in gu], "ko", mfc="none",
+               label="Ghia et al. (1982)")
+    ax[1].plot([num(x["coordinate"]) for x in gv], [num(x["re1000"]) for x in gv], "ko", mfc="none",
+               label="Ghia et al. (1982)")
+    ax[0].set_xlabel("u / U on x = 0.5"); ax[0].set_ylabel("y / L")
+    ax[0].set_title("Lid-driven cavity, Re = 1000: u on the vertical centre line"); ax[0].legend(fontsize=8)
+    ax[1].set_xlabel("x / L"); ax[1].set_ylabel("v / U on y = 0.5")
+    ax[1].set_title("v on the horizontal centre line"); ax[1].legend(fontsize=8)
+    save(fig, "cavity_re1000.png")
+
+
 def walls():
     """The lid-driven cavity's centre lines against Ghia et al. (1982), and the Poiseuille
     profile against its exact steady solution."""
-    lines = rows("cavity_lines.csv")
+    all_lines = rows("cavity_lines.csv")
+    lines = [x for x in all_lines if int(num(x.get("re") or 100)) == 100]
     prof = rows("poiseuille_profile.csv")
+    cavity_re1000([x for x in all_lines if int(num(x.get("re") or 100)) == 1000])
     if not lines and not prof:
         return
     ghia = read_csv(Path(__file__).resolve().parents[2] / "docs" / "validation" / "ghia_1982.csv")

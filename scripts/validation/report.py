@@ -304,20 +304,26 @@ def main():
                 w(f"{r['code']}: {r['status']} ({r.get('note') or '-'})\n")
         commands("pysph_poiseuille", "pysph_poiseuille PySPH")
     if cav:
-        w("Lid-driven cavity at Re = 100 (`lid_driven_cavity.toml`: a unit square, the top wall sliding at U = 1, all "
-          "walls no-slip): u along x = 0.5 and v along y = 0.5 at the points of Ghia, Ghia & Shin (1982) Tables I and II "
+        w("Lid-driven cavity (`lid_driven_cavity.toml`: a unit square, the top wall sliding at U = 1, all "
+          "walls no-slip; Re = 100 as shipped, Re = 1000 with `--set fluid.viscosity.nu=0.001`): u along x = 0.5 and "
+          "v along y = 0.5 at the points of Ghia, Ghia & Shin (1982) Tables I and II "
           "(transcribed with their source in [validation/ghia_1982.csv](validation/ghia_1982.csv)), Shepard-interpolated "
-          "from the fluid particles with the Wendland C2 kernel at h = dx and averaged over the dumps of the last unit "
-          "of time; RMS deviation over both lines' interior points, in units of U. Goal (issue 12): <= 0.01 U at "
-          "Re = 100. PySPH's own `pysph.examples.cavity` (its TVF scheme) at 50^2 to the same time, where it ran.\n")
-        w(table(["code", "particles", "t", "RMS u", "RMS v", "RMS both", "status", "wall s", "note"],
-                [[r["code"], f"{r['n']}^2" if r.get("n") else "-", f(r.get("t")), f(r.get("rms_u")), f(r.get("rms_v")),
-                  f(r.get("rms")), r["status"], f(r.get("wall_s")), r.get("note", "")] for r in cav]))
+          "from the fluid particles with the Wendland C2 kernel at h = dx and averaged over the dumps of the time "
+          "window in the note (the full run: Re = 100 the last unit of time; Re = 1000, which spins up for about 30 "
+          "time units, t = 35 .. 40); RMS deviation over both lines' interior points, in units of U. Goals (issue 12): <= 0.01 U "
+          "at Re = 100, <= 0.03 U at Re = 1000. PySPH's own `pysph.examples.cavity` (its TVF scheme) at 50^2, "
+          "at each Re to the same time, where it ran.\n")
+        w(table(["code", "Re", "particles", "t", "RMS u", "RMS v", "RMS both", "status", "wall s", "note"],
+                [[r["code"], r.get("re") or "100", f"{r['n']}^2" if r.get("n") else "-", f(r.get("t")),
+                  f(r.get("rms_u")), f(r.get("rms_v")), f(r.get("rms")), r["status"], f(r.get("wall_s")),
+                  r.get("note", "")] for r in cav]))
         for r in cav:
             if r["code"].startswith("sph2d") and r["status"] == "completed":
-                w(f"{r['code']}: RMS {f(r['rms'])} U: goal {'**met**' if num(r['rms']) <= 0.01 else '**not met**'}.\n")
-        w("Re = 1000 (goal <= 0.03 U) is not run: it needs a finer lattice and a longer settling time than this "
-          "command's budget.\n")
+                goal = 0.03 if int(num(r.get("re") or 100)) == 1000 else 0.01
+                w(f"{r['code']}: RMS {f(r['rms'])} U: goal (<= {goal:g} U) "
+                  f"{'**met**' if num(r['rms']) <= goal else '**not met**'}.\n")
+        if any(int(num(r.get("re") or 100)) == 1000 for r in cav):
+            w(f"![Lid-driven cavity at Re = 1000: centre lines against Ghia et al. (1982)]({rel}/cavity_re1000.png)\n")
         commands("cavity", "pysph_cavity")
     if tank or pois or cav:
         w(f"![Walls: cavity centre lines and Poiseuille profile]({rel}/walls.png)\n")

@@ -26,7 +26,8 @@ FULL = dict(
     stab_cfls=[0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.25, 1.5, 2.0],
     fail_n=50, fail_t_end=1.0,
     wp_t_end=1.0, wp_grid={50: [0.05, 0.1, 0.2, 0.4], 100: [0.1, 0.2, 0.4]},
-    tank_dx=0.0025, tank_t_end=0.5, pois_rows=[20, 40, 80], pois_every=0.25, cav_n=[50, 100], cav_t_end=10.0,
+    tank_dx=0.0025, tank_t_end=0.5, pois_rows=[20, 40, 80], pois_every=0.25, cav_n=[50, 100], cav_t_end=10.0, cav_average=1.0,
+    cav1000_n=[50, 100, 200], cav1000_t_end=40.0, cav1000_average=5.0,
     dam_t=0.2, dam_dx=0.002,
 )
 QUICK = dict(
@@ -39,7 +40,8 @@ QUICK = dict(
     stab_n=25, stab_t_end=0.25, stab_threshold=0.05, stab_cfls=[0.1, 0.25, 0.5, 1.0, 2.0],
     fail_n=25, fail_t_end=0.5,
     wp_t_end=1.0, wp_grid={25: [0.1, 0.2, 0.4]},
-    tank_dx=0.005, tank_t_end=0.25, pois_rows=[20], pois_every=0.5, cav_n=[25], cav_t_end=3.0,
+    tank_dx=0.005, tank_t_end=0.25, pois_rows=[20], pois_every=0.5, cav_n=[25], cav_t_end=3.0, cav_average=1.0,
+    cav1000_n=[25], cav1000_t_end=2.0, cav1000_average=1.0,
     dam_t=0.2, dam_dx=0.004,
 )
 
