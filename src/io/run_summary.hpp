@@ -30,7 +30,7 @@ struct RunSummary {
   std::string pair_sweeps = "baseline";  ///< the pair sweeps' instruction set (sph::sweeps)
   std::int64_t force_evaluations = 0;
   std::int64_t steps_with_force_violations = 0;
-  double relative_energy_drift = 0.0;    ///< (E - E0) / |E0|, E = kinetic + internal + dissipated
+  double relative_energy_drift = 0.0;    ///< (E - E0) / max(|E0|, KE0, KE) (sph::relative_drifts)
   double relative_momentum_drift = 0.0;  ///< |P - P0| / sum m |v| at t = 0
   /// False where walls push or gravity pulls: then the fluid's momentum changes by their
   /// impulse and its drift measures no error (momentum_note says why).

@@ -30,8 +30,12 @@ RelativeDrifts relative_drifts(const Diagnostics& initial, const Diagnostics& no
   const double energy_floor = kRoundOff * fluid_mass * sound_speed * sound_speed;
   const double momentum_floor = kRoundOff * fluid_mass * sound_speed;
   RelativeDrifts drifts;
+  // A fluid driven from rest (a lid, a body force) starts with E0 of round-off size and
+  // gains its kinetic energy from work that the total counts: the scale is then the kinetic
+  // energy, the larger of the initial and the present one.
   drifts.energy = (now.total_energy - initial.total_energy) /
-                  std::max({std::abs(initial.total_energy), energy_floor, 1e-300});
+                  std::max({std::abs(initial.total_energy), initial.kinetic_energy,
+                            now.kinetic_energy, energy_floor, 1e-300});
   drifts.momentum =
       std::hypot(now.momentum_x - initial.momentum_x, now.momentum_y - initial.momentum_y) /
       std::max({momentum_scale, momentum_floor, 1e-300});

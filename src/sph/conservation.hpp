@@ -24,7 +24,7 @@ MomentumBudget momentum_budget(const ActiveTerms& terms, const SimulationParams&
 
 /// The drifts run.json reports, each relative to its scale.
 struct RelativeDrifts {
-  double energy = 0.0;    ///< (E - E0) / max(|E0|, 1e-12 M c^2)
+  double energy = 0.0;    ///< (E - E0) / max(|E0|, KE0, KE, 1e-12 M c^2)
   double momentum = 0.0;  ///< |P - P0| / max(momentum_scale, 1e-12 M c)
 };
 
@@ -32,7 +32,9 @@ struct RelativeDrifts {
 /// sum of m |v| the momentum drift is measured against [momentum]; `fluid_mass` M [mass] and
 /// `sound_speed` c [length/time] set the floor of both scales: changes below 1e-12 of the
 /// acoustic scales M c^2 and M c are round-off, so a fluid at rest (E0 = 0, P = 0) reports
-/// drifts of round-off size, not their ratio to zero.
+/// drifts of round-off size, not their ratio to zero. The energy's scale is also at least
+/// the kinetic energy at either end, so a fluid driven from rest (E0 = 0, the driving work
+/// counted in the total) reports its drift relative to the motion it gained.
 RelativeDrifts relative_drifts(const Diagnostics& initial, const Diagnostics& now,
                                double momentum_scale, double fluid_mass, double sound_speed);
 
