@@ -177,6 +177,12 @@ def failures():
     s = {x["case"]: x for x in rows("failures.csv")}
     if not r:
         return
+    # Its lower panels draw the failing runs' final particles from their run folders: where
+    # those are gone (a partial rerun on another machine), keep the chart as it is.
+    missing = [x["final_dump"] for x in s.values() if x.get("final_dump") and not Path(x["final_dump"]).exists()]
+    if missing:
+        print(f"plots: failures.png kept: {len(missing)} of its runs' dumps are not here ({missing[0]})")
+        return
     fig, ax = plt.subplots(2, 4, figsize=(18, 8.5))
     groups = [("euler_energy", "energy_drift", "(E(t)-E(0))/KE(0)", "Explicit Euler gains energy (cfl 0.1)"),
               ("tensile", "frac_paired", "share with a neighbour < dx/2", "Tait under tension clumps"),
