@@ -998,9 +998,9 @@ def cavity(runner, cfg, outdir):
             if CAVITY_NU[re] is not None:
                 sets.append(f"fluid.viscosity.nu={CAVITY_NU[re]!r}")
             name = f"n{n}" if re == 100 else f"re{re}_n{n}"
-            # cost: particles (n^2) x steps (t_end / dt)
             # dumps every `every` time units, at steps with a CSV row (which gives their time)
             dump_every = 10 * max(1, round(every / dt / 10))
+            # sorted below by cost: particles (n^2) x steps (t_end / dt)
             specs.append((n ** 2 * t_end / dt, (name, CAVITY, dict(sets=sets, t_end=t_end, dump_every=dump_every))))
             cases.append((f"sph2d n{n}" if re == 100 else f"sph2d n{n} Re {re}", n, re, t_end, window, name))
     # the longest runs first, so that the others fill the remaining jobs beside them
