@@ -169,14 +169,30 @@ TEST(Conservation, RelativeDriftsHaveAnAcousticFloor) {
   const sph::RelativeDrifts rest = sph::relative_drifts(rest0, rest1, 1e-300, 1.0, 10.0);
   EXPECT_NEAR(rest.energy, -2.2e-16 / 1e-10, 1e-7);  // floor 1e-12 M c^2 = 1e-10
   EXPECT_LT(std::abs(rest.momentum), 1e-18);         // 5.8e-31 / (1e-12 M c = 1e-11)
-  // Driven from rest (lid_driven_cavity.toml at Re = 1000, 200^2, t = 40: E0 = 1.3e-15, the
-  // lid's work counted in the total, which ends at 3.95e-5 with KE = 0.035): relative to the
-  // kinetic energy gained, not to E0 (3e10 before) nor to the floor (4e5).
+}
+
+// A fluid driven from rest: lid_driven_cavity.toml at Re = 1000, 200^2, t = 40 (E0 = 1.3e-15 of
+// round-off, the lid's work counted in the total, which ends at 3.95e-5 with KE = 0.035). Its
+// drift is relative to the kinetic energy it gained (1.13e-3), not to the acoustic floor
+// 1e-12 M c^2 = 1e-10 (4e5, which run.json reported before). A fluid that loses its motion
+// (KE0 the larger) is measured against KE0, and where |E0| is the largest nothing changes.
+TEST(Conservation, RelativeEnergyDriftOfAFluidDrivenFromRestIsAgainstItsKineticEnergy) {
   sph::Diagnostics driven0, driven1;
   driven0.total_energy = 1.3017267423803418e-15;
   driven1.total_energy = 3.951781337335758e-05;
   driven1.kinetic_energy = 0.03500700581541901;
   const sph::RelativeDrifts driven = sph::relative_drifts(driven0, driven1, 0.1, 1.0, 10.0);
   EXPECT_NEAR(driven.energy, (driven1.total_energy - driven0.total_energy) / 0.03500700581541901,
-              1e-15);  // 1.13e-3
+              1e-15);
+  sph::Diagnostics decaying0 = driven1, decaying1 = driven0;  // the same run backwards
+  decaying0.total_energy = 1e-15;
+  decaying1.total_energy = 2e-15 + 1e-6;
+  EXPECT_NEAR(sph::relative_drifts(decaying0, decaying1, 0.1, 1.0, 10.0).energy,
+              (decaying1.total_energy - decaying0.total_energy) / decaying0.kinetic_energy, 1e-15);
+  sph::Diagnostics large0, large1;  // |E0| larger than either kinetic energy: (E - E0) / |E0|
+  large0.total_energy = -2.0;
+  large0.kinetic_energy = 0.5;
+  large1.total_energy = -1.99;
+  large1.kinetic_energy = 0.25;
+  EXPECT_NEAR(sph::relative_drifts(large0, large1, 0.1, 1.0, 10.0).energy, 0.01 / 2.0, 1e-15);
 }

@@ -973,10 +973,6 @@ def cavity_lines(dumps, h):
     return u, v
 
 
-# Ghia et al.'s Re = 1000 with lid_driven_cavity.toml (Re = 100): nu = U L / Re.
-CAVITY_NU = {100: None, 1000: 0.001}
-
-
 def cavity(runner, cfg, outdir):
     """lid_driven_cavity.toml at Re = 100 (each cav_n, to cav_t_end) and at Re = 1000 (the same
     scene with nu = 0.001, each cav1000_n, to cav1000_t_end): u along x = 0.5 and v along
@@ -995,8 +991,8 @@ def cavity(runner, cfg, outdir):
         for n in ns:
             dt = 0.25 * (2.0 / n) / 10.0
             sets = [spacing(n), "output.csv_every=10"]
-            if CAVITY_NU[re] is not None:
-                sets.append(f"fluid.viscosity.nu={CAVITY_NU[re]!r}")
+            if re != 100:  # the scene's own nu is U L / 100
+                sets.append(f"fluid.viscosity.nu={1.0 / re!r}")
             name = f"n{n}" if re == 100 else f"re{re}_n{n}"
             # dumps every `every` time units, at steps with a CSV row (which gives their time)
             dump_every = 10 * max(1, round(every / dt / 10))

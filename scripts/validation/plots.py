@@ -271,36 +271,46 @@ def work_precision():
         save(fig, fname)
 
 
-def cavity_re1000(lines):
-    """The cavity's centre lines at Re = 1000 against Ghia et al. (1982)."""
-    if not lines:
-        return
+def cavity_re(row):
+    """A cavity row's Reynolds number (rows written before the column was added: 100)."""
+    return int(num(row.get("re") or 100))
+
+
+def cavity_panels(ax_u, ax_v, lines, re):
+    """The cavity's centre lines at Reynolds number `re` (each code of cavity_lines.csv, PySPH's
+    dashed) against Ghia et al.'s (1982) column for it: u on x = 0.5 in ax_u, v on y = 0.5 in
+    ax_v."""
     ghia = read_csv(Path(__file__).resolve().parents[2] / "docs" / "validation" / "ghia_1982.csv")
-    fig, ax = plt.subplots(1, 2, figsize=(10.5, 4.6))
     codes = []
     for x in lines:
         if x["code"] not in codes:
             codes.append(x["code"])
     for k, code in enumerate(codes):
-        for panel, line in ((0, "u"), (1, "v")):
+        style = "s--" if code.startswith("pysph") else "-"
+        for ax, line in ((ax_u, "u"), (ax_v, "v")):
             xs = sorted([x for x in lines if x["code"] == code and x["line"] == line],
                         key=lambda x: num(x["coordinate"]))
             c, val = [num(x["coordinate"]) for x in xs], [num(x["value"]) for x in xs]
-            style = "s--" if code.startswith("pysph") else "-"
-            if panel == 0:
-                ax[0].plot(val, c, style, color=f"C{k}", ms=3, label=code)
-            else:
-                ax[1].plot(c, val, style, color=f"C{k}", ms=3, label=code)
+            ax.plot(*((val, c) if line == "u" else (c, val)), style, color=f"C{k}", ms=3, label=code)
+    column = f"re{re}"
     gu = [x for x in ghia if x["line"] == "u"]
     gv = [x for x in ghia if x["line"] == "v"]
-    ax[0].plot([num(x["re1000"]) for x in gu], [num(x["coordinate"]) for x in gu], "ko", mfc="none",
-               label="Ghia et al. (1982)")
-    ax[1].plot([num(x["coordinate"]) for x in gv], [num(x["re1000"]) for x in gv], "ko", mfc="none",
-               label="Ghia et al. (1982)")
-    ax[0].set_xlabel("u / U on x = 0.5"); ax[0].set_ylabel("y / L")
-    ax[0].set_title("Lid-driven cavity, Re = 1000: u on the vertical centre line"); ax[0].legend(fontsize=8)
-    ax[1].set_xlabel("x / L"); ax[1].set_ylabel("v / U on y = 0.5")
-    ax[1].set_title("v on the horizontal centre line"); ax[1].legend(fontsize=8)
+    ax_u.plot([num(x[column]) for x in gu], [num(x["coordinate"]) for x in gu], "ko", mfc="none",
+              label="Ghia et al. (1982)")
+    ax_v.plot([num(x["coordinate"]) for x in gv], [num(x[column]) for x in gv], "ko", mfc="none",
+              label="Ghia et al. (1982)")
+    ax_u.set_xlabel("u / U on x = 0.5"); ax_u.set_ylabel("y / L")
+    ax_u.set_title(f"Lid-driven cavity, Re = {re}: u on the vertical centre line"); ax_u.legend(fontsize=8)
+    ax_v.set_xlabel("x / L"); ax_v.set_ylabel("v / U on y = 0.5")
+    ax_v.set_title("v on the horizontal centre line"); ax_v.legend(fontsize=8)
+
+
+def cavity_re1000(lines):
+    """The cavity's centre lines at Re = 1000 against Ghia et al. (1982)."""
+    if not lines:
+        return
+    fig, ax = plt.subplots(1, 2, figsize=(10.5, 4.6))
+    cavity_panels(ax[0], ax[1], lines, 1000)
     save(fig, "cavity_re1000.png")
 
 
@@ -308,37 +318,14 @@ def walls():
     """The lid-driven cavity's centre lines against Ghia et al. (1982), and the Poiseuille
     profile against its exact steady solution."""
     all_lines = rows("cavity_lines.csv")
-    lines = [x for x in all_lines if int(num(x.get("re") or 100)) == 100]
+    lines = [x for x in all_lines if cavity_re(x) == 100]
     prof = rows("poiseuille_profile.csv")
-    cavity_re1000([x for x in all_lines if int(num(x.get("re") or 100)) == 1000])
+    cavity_re1000([x for x in all_lines if cavity_re(x) == 1000])
     if not lines and not prof:
         return
-    ghia = read_csv(Path(__file__).resolve().parents[2] / "docs" / "validation" / "ghia_1982.csv")
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
-    codes = []
-    for x in lines:
-        if x["code"] not in codes:
-            codes.append(x["code"])
-    for k, code in enumerate(codes):
-        for panel, line in ((0, "u"), (1, "v")):
-            xs = sorted([x for x in lines if x["code"] == code and x["line"] == line],
-                        key=lambda x: num(x["coordinate"]))
-            c, val = [num(x["coordinate"]) for x in xs], [num(x["value"]) for x in xs]
-            style = "s--" if code.startswith("pysph") else "-"
-            if panel == 0:
-                ax[0].plot(val, c, style, color=f"C{k}", ms=3, label=code)
-            else:
-                ax[1].plot(c, val, style, color=f"C{k}", ms=3, label=code)
-    gu = [x for x in ghia if x["line"] == "u"]
-    gv = [x for x in ghia if x["line"] == "v"]
-    ax[0].plot([num(x["re100"]) for x in gu], [num(x["coordinate"]) for x in gu], "ko", mfc="none",
-               label="Ghia et al. (1982)")
-    ax[1].plot([num(x["coordinate"]) for x in gv], [num(x["re100"]) for x in gv], "ko", mfc="none",
-               label="Ghia et al. (1982)")
-    ax[0].set_xlabel("u / U on x = 0.5"); ax[0].set_ylabel("y / L")
-    ax[0].set_title("Lid-driven cavity, Re = 100: u on the vertical centre line"); ax[0].legend(fontsize=8)
-    ax[1].set_xlabel("x / L"); ax[1].set_ylabel("v / U on y = 0.5")
-    ax[1].set_title("v on the horizontal centre line"); ax[1].legend(fontsize=8)
+    if lines:
+        cavity_panels(ax[0], ax[1], lines, 100)
     # u_max from the exact profile at the final time (steady: F L^2 / (8 nu))
     umax = max((num(x["u_exact"]) for x in prof), default=1.0) or 1.0
     for n in sorted({int(x["rows_between_walls"]) for x in prof}):
