@@ -566,7 +566,20 @@ TEST(Overrides, ShiftingValuesAreChecked) {
       tg,
       {"domain.periodic_y=false", "walls.sides=[\"bottom\", \"top\"]", "shifting.coefficient=2"});
   EXPECT_NE(walls.find("shifting.coefficient"), std::string::npos) << walls;
-  EXPECT_NE(walls.find("wall-free (periodic) fluid only"), std::string::npos) << walls;
+  EXPECT_NE(walls.find("wall-free (periodic) fluid or generalised walls only"), std::string::npos)
+      << walls;
+  // Generalised walls enter the shift's sums: accepted where the fluid fills a box walled
+  // on every closed edge (the cavity, the channel), refused beside a free surface.
+  const std::string shift = "shifting.coefficient=3";
+  EXPECT_EQ(load_error(scene_path("lid_driven_cavity"), {shift}), "");
+  EXPECT_EQ(load_error(scene_path("poiseuille"), {shift}), "");
+  const std::string tank = load_error(scene_path("hydrostatic_adami"), {shift});
+  EXPECT_NE(tank.find("shifting.coefficient"), std::string::npos) << tank;
+  EXPECT_NE(tank.find("needs the fluid to fill the box"), std::string::npos) << tank;
+  const std::string open_lid =
+      load_error(scene_path("lid_driven_cavity"),
+                 {shift, "walls.sides=[\"left\", \"right\", \"bottom\"]", "walls.top_speed=0"});
+  EXPECT_NE(open_lid.find("needs a wall on every closed edge"), std::string::npos) << open_lid;
   // Off (coefficient 0), the other keys are still checked but nothing else is required.
   EXPECT_EQ(load_error(tg, {"fluid.density=continuity", "shifting.anti_clumping=0"}), "");
   EXPECT_EQ(load_error(tg, {"shifting.coefficient=2"}), "");

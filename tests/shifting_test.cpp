@@ -14,6 +14,7 @@
 
 #include "core_fixtures.hpp"
 #include "sph/neighbor_grid.hpp"
+#include "sph/walls.hpp"
 
 namespace sph {
 namespace {
@@ -92,6 +93,148 @@ TEST(Shifting, ZeroOnAPerfectLattice) {
 
 std::array<double, 2> uniform_flow(double, double) {
   return {1.0, 0.0};
+}
+
+/// Generalised walls around a closed box as the shifter sees them (walls.hpp's
+/// WallNeighbours, as ForceEvaluator::wall_neighbours() gives them): the lattice continued
+/// `layers` rows beyond every edge, each particle of volume `volume` (the fluid's, m / rho0,
+/// as the walls' extrapolated density is rho0 in a fluid at rest) and of velocity `velocity`
+/// at its place.
+struct WallFixture {
+  NeighborGrid grid;
+  std::vector<double> x, y, vx, vy, volume;
+  std::vector<std::uint8_t> near;
+  WallNeighbours view() const {
+    return {.grid = &grid,
+            .count = x.size(),
+            .x = x.data(),
+            .y = y.data(),
+            .vx = vx.data(),
+            .vy = vy.data(),
+            .volume = volume.data(),
+            .near = near.data()};
+  }
+};
+
+WallFixture box_walls(const Domain& box, const LatticeParams& lattice, double support, int layers,
+                      double volume, const VelocityFunction& velocity) {
+  WallFixture w{NeighborGrid(box, support), {}, {}, {}, {}, {}, {}};
+  WallLayout sides;
+  sides.left = sides.right = sides.bottom = sides.top = true;
+  const LatticeLayout layout = lattice_layout(box, lattice);
+  std::vector<double> px, py;
+  for (const WallPoint& p : generalised_wall_points(box, sides, layout, layers)) {
+    px.push_back(p[0]);
+    py.push_back(p[1]);
+  }
+  w.grid.build(px.data(), py.data(), px.size());
+  for (const std::uint32_t k : w.grid.sorted()) {
+    w.x.push_back(px[k]);
+    w.y.push_back(py[k]);
+    const std::array<double, 2> v = velocity(px[k], py[k]);
+    w.vx.push_back(v[0]);
+    w.vy.push_back(v[1]);
+    w.volume.push_back(volume);
+  }
+  const auto& start = w.grid.cell_start();
+  for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(w.grid.cell_count()); ++c) {
+    bool any = false;
+    for (const StencilSegment& seg : w.grid.stencil(c))
+      any = any || start[seg.last_cell + 1] > start[seg.first_cell];
+    w.near.push_back(any ? 1 : 0);
+  }
+  return w;
+}
+
+/// The unit box closed on every side, filled with a square lattice of spacing 0.05 at
+/// h/dx = 2 (Wendland C2, the cavity's), velocity `velocity`, jitter `jitter` dx.
+testing::State closed_box_state(const VelocityFunction& velocity, double jitter) {
+  testing::State s = testing::lattice_state(1.0, 1.0, 0.05, velocity, jitter, Lattice::square, 2.0,
+                                            KernelKind::wendland_c2);
+  s.params.domain.periodic_x = s.params.domain.periodic_y = false;
+  return s;
+}
+
+std::array<double, 2> diagonal_flow(double, double) {
+  return {0.6, 0.8};
+}
+
+// Generalised walls continue the lattice beyond the box's edges, so a perfect lattice that
+// fills the box has an even concentration up to the walls when their particles enter the
+// sums (ParticleShifter::apply's `walls`): no particle moves, to rounding. Without them the
+// concentration falls toward every edge and the outer rows are pushed out through the wall,
+// the reason shifting is refused beside a free surface or a repulsive wall.
+TEST(Shifting, BesideGeneralisedWallsAPerfectLatticeStaysPut) {
+  testing::State s = closed_box_state(diagonal_flow, 0.0);
+  const double h = s.params.smoothing_length;
+  const double dx = 0.05, dt = 0.25 * h / s.params.fluid.sound_speed;
+  LatticeParams lattice;
+  lattice.spacing = dx;
+  lattice.h_over_dx = 2.0;
+  const WallFixture walls =
+      box_walls(s.params.domain, lattice, 2.0 * h, 4,
+                s.particles.mass[0] / s.params.fluid.rest_density, diagonal_flow);
+  const WallNeighbours view = walls.view();
+  for (const bool with_walls : {true, false}) {
+    testing::State t = s;
+    NeighborGrid grid(t.params.domain, 2.0 * h);
+    prepare(t, grid);
+    ParticleShifter shifter(sun_2017(), h, t.params.fluid.rest_density, 1);
+    shifter.apply(t.particles, t.particles.size(), grid, dt, nullptr, nullptr, nullptr,
+                  with_walls ? &view : nullptr);
+    double largest = 0.0, outward = 0.0;  // outward: the least |dr| of an edge particle
+    bool every_edge_particle_out = true;
+    for (std::size_t i = 0; i < t.particles.size(); ++i) {
+      const double sx = shifter.shift_x()[i], sy = shifter.shift_y()[i];
+      largest = std::max(largest, std::hypot(sx, sy));
+      const double x0 = t.particles.x[i] - sx, y0 = t.particles.y[i] - sy;
+      if (x0 < dx && y0 > 2.0 * h && y0 < 1.0 - 2.0 * h) {  // the left column, off the corners
+        every_edge_particle_out = every_edge_particle_out && sx < 0.0;
+        outward = outward == 0.0 ? -sx : std::min(outward, -sx);
+      }
+    }
+    if (with_walls) {
+      // Tolerance: 1e-12 h, as on the periodic lattice (ZeroOnAPerfectLattice).
+      EXPECT_LT(largest, 1e-12 * h);
+    } else {
+      EXPECT_TRUE(every_edge_particle_out);
+      EXPECT_GT(outward, 1e-3 * 4.0 * h * dt);  // D = A h U dt, |v| = 1; D |grad C| ~ D / h
+    }
+  }
+}
+
+// The Taylor correction's gradient with the walls' (ghost) velocities in its sums is still
+// the renormalised one: for a linear field continued into the walls it is exact, so a
+// jittered lattice's shift dr changes v by (dr . grad) v exactly, at the walls too.
+TEST(Shifting, BesideGeneralisedWallsTheTaylorCorrectionIsExactForALinearField) {
+  const auto linear = [](double x, double y) {
+    return std::array<double, 2>{0.3 + 0.5 * y, -0.2 + 0.4 * x - 0.1 * y};
+  };
+  testing::State s = closed_box_state(linear, 0.1);
+  const double h = s.params.smoothing_length;
+  const double dt = 0.25 * h / s.params.fluid.sound_speed;
+  LatticeParams lattice;
+  lattice.spacing = 0.05;
+  lattice.h_over_dx = 2.0;
+  const WallFixture walls = box_walls(s.params.domain, lattice, 2.0 * h, 4,
+                                      s.particles.mass[0] / s.params.fluid.rest_density, linear);
+  const WallNeighbours view = walls.view();
+  NeighborGrid grid(s.params.domain, 2.0 * h);
+  prepare(s, grid);
+  const std::vector<double> vx0 = s.particles.vx, vy0 = s.particles.vy;
+  ShiftingParams params = sun_2017();
+  params.correct_velocity = true;
+  ParticleShifter shifter(params, h, s.params.fluid.rest_density, 1);
+  shifter.apply(s.particles, s.particles.size(), grid, dt, nullptr, nullptr, nullptr, &view);
+  double largest_shift = 0.0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const double sx = shifter.shift_x()[i], sy = shifter.shift_y()[i];
+    largest_shift = std::max(largest_shift, std::hypot(sx, sy));
+    // Tolerance: 1e-12 of |v| ~ 1: rounding of the renormalised sums.
+    EXPECT_NEAR(s.particles.vx[i] - vx0[i], 0.5 * sy, 1e-12) << i;
+    EXPECT_NEAR(s.particles.vy[i] - vy0[i], 0.4 * sx - 0.1 * sy, 1e-12) << i;
+  }
+  EXPECT_GT(largest_shift, 1e-6 * h);  // the jitter is shifted: the check is not empty
 }
 
 // The shift is a diffusion of the particle concentration (Lind et al. 2012): a jittered

@@ -193,15 +193,17 @@ void check_combinations(const SimulationParams& p, bool walls) {
     }
   }
   if (p.shifting.active()) {
-    // The shift moves particles down the concentration gradient. At a wall or free surface
-    // (where the concentration drops) it would push particles out, so it is refused there.
+    // The shift moves particles down the concentration gradient. At a repulsive wall or a
+    // free surface (where the concentration drops) it would push particles out, so it is
+    // refused there; generalised walls enter its sums and keep the concentration even
+    // (ParticleShifter::apply; the scene layer refuses a free surface beside them).
     // With continuity density the shift moves the position only and each particle keeps its
     // integrated density, as DualSPHysics's shifting does (its Verlet and symplectic steps
     // add the shift to the displacement alone); docs/NUMERICS.md "Particle shifting".
-    if (walls) {
+    if (walls && !p.walls.generalised()) {
       fail("shifting.coefficient",
-           "is for wall-free (periodic) fluid only: at a wall or free surface the "
-           "concentration gradient would push particles out");
+           "is for wall-free (periodic) fluid or generalised walls only: at a repulsive "
+           "wall the concentration gradient would push particles out");
     }
   }
 }

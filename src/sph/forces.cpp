@@ -99,6 +99,20 @@ void ForceEvaluator::set_walls(const double* x, const double* y, const double* m
   walls_ = std::move(walls);
 }
 
+std::optional<WallNeighbours> ForceEvaluator::wall_neighbours(const Particles& particles,
+                                                              const NeighborGrid& grid) {
+  if (!walls_ || !model_.walls.generalised()) return std::nullopt;
+  extrapolate_walls(particles, grid);
+  return WallNeighbours{.grid = &walls_->grid,
+                        .count = walls_->x.size(),
+                        .x = walls_->x.data(),
+                        .y = walls_->y.data(),
+                        .vx = wall_ghost_vx_.data(),
+                        .vy = wall_ghost_vy_.data(),
+                        .volume = wall_volume_.data(),
+                        .near = walls_->near.data()};
+}
+
 double ForceEvaluator::wall_energy(const Particles& p, std::size_t fluid_count) const {
   if (!walls_ || model_.walls.generalised()) return 0.0;
   const WallForceLaw law(model_.walls);
@@ -392,6 +406,7 @@ void ForceEvaluator::extrapolate_walls(const Particles& p, const NeighborGrid& g
   wall_density_.resize(count);
   wall_ghost_vx_.resize(count);
   wall_ghost_vy_.resize(count);
+  wall_volume_.resize(count);
   const Kernel& kernel = model_.kernel;
   const EquationOfStateModel& eos = model_.eos;
   const double support2 = kernel.support_radius() * kernel.support_radius();
@@ -434,6 +449,7 @@ void ForceEvaluator::extrapolate_walls(const Particles& p, const NeighborGrid& g
           }
           const double density = eos.density(pressure);  // Adami et al. eq. 28
           wall_density_[w] = density;
+          wall_volume_[w] = walls.mass[w] / density;
           wall_p_over_rho2_[w] = (pressure - pb) / (density * density);
           wall_ghost_vx_[w] = ghost_vx;
           wall_ghost_vy_[w] = ghost_vy;

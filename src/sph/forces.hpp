@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "config.hpp"
@@ -25,6 +26,7 @@
 #include "kernel.hpp"
 #include "neighbor_grid.hpp"
 #include "particles.hpp"
+#include "walls.hpp"
 
 namespace sph {
 
@@ -90,6 +92,14 @@ class ForceEvaluator {
   /// Shares `other`'s wall particles (an evaluator of the same geometry).
   void copy_walls_from(const ForceEvaluator& other) { walls_ = other.walls_; }
   bool has_walls() const { return walls_ != nullptr; }
+  /// Generalised walls: their particles as the neighbours of the fluid particles of
+  /// `particles` (walls.hpp), for a pass between evaluations (particle shifting), with their
+  /// pressure, density and ghost velocity extrapolated afresh from those particles as they
+  /// are (`grid` built on them, as for evaluate()), so that they depend on that state alone
+  /// (a resumed run gets the same bits); none without generalised walls. The next
+  /// evaluation extrapolates again.
+  std::optional<WallNeighbours> wall_neighbours(const Particles& particles,
+                                                const NeighborGrid& grid);
 
   /// The wall potential energy sum_i m_i sum_w phi(r_iw) of the first `fluid_count`
   /// particles of `particles` (the fluid ones), phi of WallForceLaw [energy]. A pure
@@ -135,6 +145,7 @@ class ForceEvaluator {
   /// Per wall particle (in the walls' cell order), each evaluation: (p_w - pb) / rho_w^2,
   /// rho_w, and the velocity v~_w of the viscous terms.
   std::vector<double> wall_p_over_rho2_, wall_density_, wall_ghost_vx_, wall_ghost_vy_;
+  std::vector<double> wall_volume_;   ///< m_w / rho_w (wall_neighbours())
   std::vector<double> wall_heating_;  ///< per fluid particle, of generalised walls
   struct Walls;
   std::shared_ptr<const Walls> walls_;  ///< null: no walls

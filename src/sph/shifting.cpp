@@ -32,7 +32,7 @@ sweeps::ShiftSums ParticleShifter::sum_arrays() {
 
 void ParticleShifter::apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid,
                             double dt, double* extra_vx, double* extra_vy,
-                            const Summation* summation) {
+                            const Summation* summation, const WallNeighbours* walls) {
   // The pair loop adds to the sums of every particle in the grid.
   if (grid.cell_start().back() != fluid) {
     throw std::invalid_argument("ParticleShifter::apply: the grid must hold the fluid particles");
@@ -108,8 +108,89 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
                        .summation = summation != nullptr ? summation->sum : nullptr,
                        .summation_kernel = summation != nullptr ? summation->kernel : kShiftKernel},
                       isa_);
+  if (walls != nullptr) add_wall_sums(particles, grid, *walls);
 
   apply_shifts(particles, n, diffusion, extra_vx, extra_vy);
+}
+
+// The terms of shift_impl (pair_sweeps.inl) for a fluid particle i and a wall particle w,
+// d = r_i - r_w, g = grad_i W_iw = F d: the gradient gains V_w [1 + R (f_iw / f_ref,i)^n] g,
+// B gains -V_w d (x) g and U gains V_w (v~_w - v_i) (x) g. Scalar: only the cells near a
+// wall, a strip of the box, have any.
+void ParticleShifter::add_wall_sums(const Particles& particles, const NeighborGrid& grid,
+                                    const WallNeighbours& walls) {
+  const double h = smoothing_length_;
+  const double inv_h = 1.0 / h;
+  const double support2 = 4.0 * h * h;
+  const double anti_clumping = params_.anti_clumping;
+  const double exponent = params_.anti_clumping_exponent;
+  const int whole = exponent >= 1.0 && exponent <= 8.0 && exponent == std::floor(exponent)
+                        ? static_cast<int>(exponent)
+                        : 0;
+  const bool correct = params_.correct_velocity;
+  const double *x = particles.x.data(), *y = particles.y.data();
+  const double *vx = particles.vx.data(), *vy = particles.vy.data();
+  const double* inverse_reference = inverse_reference_.data();
+  const sweeps::ShiftSums sums = sum_arrays();
+  const std::uint32_t* start = grid.cell_start().data();
+  const std::uint32_t* wall_start = walls.grid->cell_start().data();
+  const auto cells = static_cast<std::int64_t>(grid.cell_count());
+  with_shape(kShiftKernel, [&](auto shape) {
+    using Shape = decltype(shape);
+    const double gradient_norm = Shape::kSigma / (h * h * h);
+#pragma omp parallel for schedule(dynamic, kCellChunk) num_threads(thread_count(threads_))
+    for (std::int64_t c = 0; c < cells; ++c) {
+      const auto cell = static_cast<std::uint32_t>(c);
+      if (walls.near[cell] == 0) continue;
+      const Stencil stencil = walls.grid->stencil(cell);
+      for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
+        const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
+        double gx = 0.0, gy = 0.0, bxx = 0.0, bxy = 0.0, byy = 0.0;
+        double uxx = 0.0, uxy = 0.0, uyx = 0.0, uyy = 0.0;
+        for (const StencilSegment& s : stencil) {
+          for (std::uint32_t w = wall_start[s.first_cell]; w < wall_start[s.last_cell + 1]; ++w) {
+            const double dx = (xi - walls.x[w]) - s.shift_x, dy = (yi - walls.y[w]) - s.shift_y;
+            const double r2 = dx * dx + dy * dy;
+            if (r2 >= support2) continue;
+            const double r = std::sqrt(r2), q = r * inv_h;
+            const double f = Shape::gradient_factor(r, q, gradient_norm, inv_h);
+            const double gwx = f * dx, gwy = f * dy;
+            const double volume = walls.volume[w];
+            const double ratio = Shape::value(q) * inverse_reference[i];
+            double power = 1.0;  // ratio^n, by multiplication for a whole n (the usual 4)
+            if (whole > 0) {
+              for (int k = 0; k < whole; ++k)
+                power *= ratio;
+            } else {
+              power = std::pow(ratio, exponent);
+            }
+            const double weight = volume * (1.0 + anti_clumping * power);
+            gx += weight * gwx;
+            gy += weight * gwy;
+            if (!correct) continue;
+            bxx -= volume * dx * gwx;
+            bxy -= volume * dx * gwy;
+            byy -= volume * dy * gwy;
+            const double dvx = walls.vx[w] - vxi, dvy = walls.vy[w] - vyi;
+            uxx += volume * dvx * gwx;
+            uxy += volume * dvx * gwy;
+            uyx += volume * dvy * gwx;
+            uyy += volume * dvy * gwy;
+          }
+        }
+        sums.gradient_x[i] += gx;
+        sums.gradient_y[i] += gy;
+        if (!correct) continue;
+        sums.moment_xx[i] += bxx;
+        sums.moment_xy[i] += bxy;
+        sums.moment_yy[i] += byy;
+        sums.velocity_xx[i] += uxx;
+        sums.velocity_xy[i] += uxy;
+        sums.velocity_yx[i] += uyx;
+        sums.velocity_yy[i] += uyy;
+      }
+    }
+  });
 }
 
 // Positions and velocities only now, after the pair loop has read every old one.

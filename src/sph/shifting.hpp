@@ -36,6 +36,7 @@
 #include "neighbor_grid.hpp"
 #include "pair_sweeps.hpp"
 #include "particles.hpp"
+#include "walls.hpp"
 
 namespace sph {
 
@@ -50,8 +51,9 @@ class ParticleShifter {
   /// indices [cell_start()[c], cell_start()[c+1])) for a step of `dt`: moves x, y by dr_i, and adds
   /// (dr_i . grad) v_i, the gradient taken from (vx, vy), to (vx, vy) and, when given (non-null),
   /// to the second velocity field (extra_vx, extra_vy) of an integrator stage (leapfrog's
-  /// v(n+1/2)). Densities are read as they are (the last evaluation's). Wall particles do
-  /// not move and do not enter the sums. Positions may leave the box by up to max_shift h:
+  /// v(n+1/2)). Densities are read as they are (the last evaluation's). Wall particles in
+  /// `particles` (after the first `fluid`) are not read: walls enter the sums through
+  /// `walls` only, and never move. Positions may leave the box by up to max_shift h:
   /// the caller wraps them. Throws std::invalid_argument when the grid does not hold exactly
   /// the `fluid` particles.
   ///
@@ -64,9 +66,16 @@ class ParticleShifter {
     KernelKind kernel;
     double* sum;
   };
+  ///
+  /// With `walls` (generalised walls, walls.hpp), the wall particles enter the sums as
+  /// neighbours that do not move: their volumes in the concentration gradient, so that a
+  /// wall that fills the kernel's support leaves the concentration even and pushes no
+  /// particle out (as the background pressure of Adami et al.'s 2013 transport velocity sees
+  /// the walls), and their ghost velocities in the velocity gradient of the Taylor
+  /// correction, which sees the no-slip wall as the viscous term does.
   void apply(Particles& particles, std::size_t fluid, const NeighborGrid& grid, double dt,
              double* extra_vx = nullptr, double* extra_vy = nullptr,
-             const Summation* summation = nullptr);
+             const Summation* summation = nullptr, const WallNeighbours* walls = nullptr);
 
   /// The OpenMP threads of the following apply() calls (the same bits for any count).
   void set_threads(int threads) { threads_ = threads; }
@@ -81,6 +90,10 @@ class ParticleShifter {
   /// to extra_vx/vy where given).
   void apply_shifts(Particles& particles, std::int64_t n, double diffusion, double* extra_vx,
                     double* extra_vy);
+  /// The wall particles' terms of the pair loop's sums, added to those of the fluid
+  /// particles of `grid` in cells near a wall (apply()'s `walls`).
+  void add_wall_sums(const Particles& particles, const NeighborGrid& grid,
+                     const WallNeighbours& walls);
   /// The pair loop's sums, pointers into sums_.
   sweeps::ShiftSums sum_arrays();
 

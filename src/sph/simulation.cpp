@@ -311,8 +311,10 @@ struct Simulation::Impl {
     const bool sums = continuity();
     if (sums) start_summation();
     const ParticleShifter::Summation summation{model.kernel.kind(), sum_scratch.data()};
+    const std::optional<WallNeighbours> walls = evaluator.wall_neighbours(state.particles, grid);
     shifter.apply(state.particles, fluid, grid, dt, half_step_too ? vx0.data() : nullptr,
-                  half_step_too ? vy0.data() : nullptr, sums ? &summation : nullptr);
+                  half_step_too ? vy0.data() : nullptr, sums ? &summation : nullptr,
+                  walls ? &*walls : nullptr);
     if (sums) shift_before = volume_sums();
   }
 
