@@ -786,8 +786,10 @@ std::vector<Key> shifting_keys() {
   };
   for (Key& key : keys)
     key.after_layout = true;
-  // The core's rule (check_combinations): shifting > 0 needs a wall-free fluid.
-  at(keys, "shifting.coefficient").rule += "; > 0 needs no walls";
+  // The rule of check_combinations and check_lattice: shifting > 0 beside a repulsive wall
+  // or a free surface is refused.
+  at(keys, "shifting.coefficient").rule +=
+      "; > 0 needs no walls or generalised walls round a full box";
   return keys;
 }
 
