@@ -982,8 +982,9 @@ def cavity(runner, cfg, outdir):
     is 2 .. 3 dx thick at 50^2) and averaged over the dumps of the last cav_average
     (cav1000_average) time units (PySPH's example averages its last outputs likewise), and
     the RMS deviation from Ghia's values over both lines. Re = 1000 spins up for about 30
-    time units before its centre lines settle (measured at 100^2: RMS 0.18 at t = 8 .. 10,
-    0.078 at 20 .. 22, 0.061 from 28 .. 30 on), so it runs to 40 and averages 35 .. 40."""
+    time units before its centre lines settle (measured at 100^2 with the shift, 2026-12-23: RMS
+    0.17 at t = 8 .. 10, 0.042 at 20 .. 22, 0.023 at 26 .. 28, 0.016 at 35 .. 40), so it runs
+    to 40 and averages 35 .. 40."""
     specs, cases = [], []
     for re, ns, t_end, window, every in (
             (100, cfg["cav_n"], cfg["cav_t_end"], cfg["cav_average"], 0.25),
