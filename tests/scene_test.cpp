@@ -569,7 +569,8 @@ TEST(Overrides, ShiftingValuesAreChecked) {
   EXPECT_NE(walls.find("wall-free (periodic) fluid or generalised walls only"), std::string::npos)
       << walls;
   // Generalised walls enter the shift's sums: accepted where the fluid fills a box walled
-  // on every closed edge (the cavity, the channel), refused beside a free surface.
+  // on every closed edge (the cavity, the channel), refused beside a free surface, with
+  // walls or without.
   const std::string shift = "shifting.coefficient=3";
   EXPECT_EQ(load_error(scene_path("lid_driven_cavity"), {shift}), "");
   EXPECT_EQ(load_error(scene_path("poiseuille"), {shift}), "");
@@ -579,7 +580,14 @@ TEST(Overrides, ShiftingValuesAreChecked) {
   const std::string open_lid =
       load_error(scene_path("lid_driven_cavity"),
                  {shift, "walls.sides=[\"left\", \"right\", \"bottom\"]", "walls.top_speed=0"});
-  EXPECT_NE(open_lid.find("needs a wall on every closed edge"), std::string::npos) << open_lid;
+  EXPECT_NE(open_lid.find("needs every closed edge of the box to be a wall"), std::string::npos)
+      << open_lid;
+  // Without walls too: a closed axis or a partial fill is a free surface.
+  const std::string closed = load_error(tg, {"domain.periodic_y=false", shift});
+  EXPECT_NE(closed.find("needs every closed edge of the box to be a wall"), std::string::npos)
+      << closed;
+  const std::string drop = load_error(tg, {"particles.fill=\"x < 0.5\"", shift});
+  EXPECT_NE(drop.find("needs the fluid to fill the box"), std::string::npos) << drop;
   // Off (coefficient 0), the other keys are still checked but nothing else is required.
   EXPECT_EQ(load_error(tg, {"fluid.density=continuity", "shifting.anti_clumping=0"}), "");
   EXPECT_EQ(load_error(tg, {"shifting.coefficient=2"}), "");

@@ -106,7 +106,6 @@ struct WallFixture {
   std::vector<std::uint8_t> near;
   WallNeighbours view() const {
     return {.grid = &grid,
-            .count = x.size(),
             .x = x.data(),
             .y = y.data(),
             .vx = vx.data(),
@@ -198,7 +197,9 @@ TEST(Shifting, BesideGeneralisedWallsAPerfectLatticeStaysPut) {
       EXPECT_LT(largest, 1e-12 * h);
     } else {
       EXPECT_TRUE(every_edge_particle_out);
-      EXPECT_GT(outward, 1e-3 * 4.0 * h * dt);  // D = A h U dt, |v| = 1; D |grad C| ~ D / h
+      // |dr| ~ D |grad C| with D = A h U dt (A = 4, U = |v| = 1) and |grad C| ~ 1 / h at the
+      // edge: at least a tenth of that.
+      EXPECT_GT(outward, 0.1 * 4.0 * dt) << outward;
     }
   }
 }

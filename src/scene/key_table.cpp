@@ -789,7 +789,7 @@ std::vector<Key> shifting_keys() {
   // The rule of check_combinations and check_lattice: shifting > 0 beside a repulsive wall
   // or a free surface is refused.
   at(keys, "shifting.coefficient").rule +=
-      "; > 0 needs no walls or generalised walls round a full box";
+      "; > 0 needs the fluid to fill the box, each closed edge a generalised wall";
   return keys;
 }
 

@@ -364,25 +364,25 @@ void check_lattice(const SceneReader& reader, Scene& scene) {
                     std::to_string(layout.columns) + " x " + std::to_string(layout.rows) +
                     " sites" + (walls.empty() ? "" : " clear of the walls") + ")");
   }
-  if (scene.sim.shifting.active() && scene.sim.walls.generalised() && !walls.empty()) {
-    // The shift moves particles down the concentration gradient, which generalised walls
-    // keep even (ParticleShifter::apply) but a free surface does not: there it would push
-    // particles out. So the fluid must fill the box and every closed edge be a wall.
+  if (scene.sim.shifting.active()) {
+    // The shift moves particles down the concentration gradient, which a periodic axis or
+    // generalised walls keep even (ParticleShifter::apply; the core refuses repulsive walls)
+    // but a free surface does not: there it would push particles out. So every closed edge
+    // must be a wall and the fluid must fill the box.
     const Domain& d = scene.sim.domain;
     const WallLayout& w = scene.walls;
     if ((!d.periodic_x && !(w.left && w.right)) || (!d.periodic_y && !(w.bottom && w.top))) {
       reader.fail("shifting.coefficient",
-                  "with generalised walls needs a wall on every closed edge of the box "
-                  "(walls.sides): an open edge is a free surface, where the shift would push "
-                  "particles out");
+                  "needs every closed edge of the box to be a wall (walls.sides, generalised) "
+                  "or the axis periodic: an open edge is a free surface, where the shift would "
+                  "push particles out");
     }
     const LatticeLayout layout = sph::lattice_layout(d, scene.lattice);
     const auto sites = static_cast<std::size_t>(layout.columns) *
                        static_cast<std::size_t>(layout.rows);  // bounded by check_site_count
     if (selected < sites) {
       reader.fail("shifting.coefficient",
-                  "with generalised walls needs the fluid to fill the box: particles.fill "
-                  "leaves " +
+                  "needs the fluid to fill the box: particles.fill leaves " +
                       std::to_string(sites - selected) + " of its " + std::to_string(sites) +
                       " lattice sites empty, a free surface where the shift would push "
                       "particles out");

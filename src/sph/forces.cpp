@@ -104,7 +104,6 @@ std::optional<WallNeighbours> ForceEvaluator::wall_neighbours(const Particles& p
   if (!walls_ || !model_.walls.generalised()) return std::nullopt;
   extrapolate_walls(particles, grid);
   return WallNeighbours{.grid = &walls_->grid,
-                        .count = walls_->x.size(),
                         .x = walls_->x.data(),
                         .y = walls_->y.data(),
                         .vx = wall_ghost_vx_.data(),

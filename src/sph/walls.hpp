@@ -19,14 +19,13 @@
 namespace sph {
 
 /// The wall particles as the fluid's neighbours (ForceEvaluator::wall_neighbours()), for a
-/// pass other than the force evaluation (particle shifting): `count` particles in the cell
-/// order of `grid`, a grid of the fluid grid's geometry (same domain and cell side), and per
+/// pass other than the force evaluation (particle shifting): particles in the cell order of
+/// `grid`, a grid of the fluid grid's geometry (same domain and cell side), and per
 /// cell of it whether any wall particle lies in its stencil. Velocities are those the
 /// fluid's gradients see: the ghost velocity v~_w of no-slip walls (Adami et al. 2012 eq.
 /// 22-23), the wall's own elsewhere. Volumes m_w / rho_w.
 struct WallNeighbours {
   const NeighborGrid* grid = nullptr;
-  std::size_t count = 0;
   const double* x = nullptr;
   const double* y = nullptr;
   const double* vx = nullptr;
