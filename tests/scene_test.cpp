@@ -280,8 +280,10 @@ TEST(MakeParticles, BoxAtTheSixHLimit) {
 }
 
 TEST(MakeParticles, FillSelectsPartOfTheBox) {
-  Scene scene = sph::scene::load_scene(scene_path("taylor_green"),
-                                       {"particles.fill=x < 0.5", "particles.lattice=square"});
+  // Shifting off: a half-filled box has a free surface, where it is refused.
+  Scene scene = sph::scene::load_scene(
+      scene_path("taylor_green"),
+      {"particles.fill=x < 0.5", "particles.lattice=square", "shifting.coefficient=0"});
   const sph::Particles particles = sph::scene::make_particles(scene);
   EXPECT_EQ(particles.size(), 1250u);
   for (const double x : particles.x)
