@@ -363,8 +363,10 @@ void pair_sizes(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK_CAPTURE(BM_DensityPairs, baseline, sph::sweeps::Isa::baseline)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_DensityPairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_DensityPairs, avx512, sph::sweeps::Isa::avx512)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ForcePairs, baseline, sph::sweeps::Isa::baseline)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ForcePairs, avx2, sph::sweeps::Isa::avx2)->Apply(pair_sizes);
+BENCHMARK_CAPTURE(BM_ForcePairs, avx512, sph::sweeps::Isa::avx512)->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ContinuityPairs, spline, sph::KernelKind::cubic_spline, Diffusion::none)
     ->Apply(pair_sizes);
 BENCHMARK_CAPTURE(BM_ContinuityPairs, spline_diffusion, sph::KernelKind::cubic_spline,

@@ -131,7 +131,8 @@ TEST(Cli, RunSummaryReportsSpeedAndPeakMemory) {
   EXPECT_LE(peak, 256.0 * (1 << 20) + 384.0 * particles);
   EXPECT_NEAR(per_particle * particles, peak, 1e-6 * peak);
   // The sweeps' instruction set.
-  const bool isa = summary.find("\"pair_sweeps\": \"avx2\"") != std::string::npos ||
+  const bool isa = summary.find("\"pair_sweeps\": \"avx512\"") != std::string::npos ||
+                   summary.find("\"pair_sweeps\": \"avx2\"") != std::string::npos ||
                    summary.find("\"pair_sweeps\": \"baseline\"") != std::string::npos;
   EXPECT_TRUE(isa) << summary;
 }

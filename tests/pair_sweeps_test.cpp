@@ -105,43 +105,60 @@ ForceSums force_sums(const Inputs& in, sweeps::Viscosity viscosity, bool continu
   return out;
 }
 
-// The baseline copy exists in every build; where the AVX2 copy runs, it is the one picked.
-TEST(PairSweeps, BaselineIsAlwaysAvailableAndAvxTwoIsPreferred) {
+// The vector copies of the sweeps this build has and this CPU runs: AVX2, AVX-512.
+std::vector<sweeps::Isa> vector_copies() {
+  std::vector<sweeps::Isa> copies;
+  for (const sweeps::Isa isa : {sweeps::Isa::avx2, sweeps::Isa::avx512}) {
+    if (sweeps::available(isa)) copies.push_back(isa);
+  }
+  return copies;
+}
+
+// The baseline copy exists in every build; the widest copy that runs is the one picked.
+TEST(PairSweeps, BaselineIsAlwaysAvailableAndTheWidestIsPreferred) {
   EXPECT_TRUE(sweeps::available(sweeps::Isa::baseline));
   EXPECT_TRUE(sweeps::available(sweeps::best_isa()));
-  if (sweeps::available(sweeps::Isa::avx2)) {
+  if (sweeps::available(sweeps::Isa::avx512)) {
+    EXPECT_EQ(sweeps::best_isa(), sweeps::Isa::avx512);
+  } else if (sweeps::available(sweeps::Isa::avx2)) {
     EXPECT_EQ(sweeps::best_isa(), sweeps::Isa::avx2);
   }
 }
 
 // Every variant of both sweeps (equal and unequal masses; no viscosity, artificial, laminar
-// and both; with and without continuity density), on 1 and 2 threads: the AVX2 copy's sums
-// equal the baseline's bit for bit, and are not all zero (the sweep ran); each viscous term
-// heats (the flow is not rigid) and changes the accelerations. ~1700 particles.
-TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
-  if (!sweeps::available(sweeps::Isa::avx2)) {
-    GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
+// and both; with and without continuity density), on 1 and 2 threads: each vector copy's
+// sums (AVX2; AVX-512, two blocks a register) equal the baseline's bit for bit, and are not
+// all zero (the sweep ran); each viscous term heats (the flow is not rigid) and changes the
+// accelerations. ~1700 particles.
+TEST(PairSweeps, EveryVectorCopyGivesTheBaselineBits) {
+  if (vector_copies().empty()) {
+    GTEST_SKIP() << "no vector copy in this build or on this CPU";
   }
   using sweeps::Isa;
   for (const bool equal : {true, false}) {
     const Inputs in(equal);
     for (const int threads : {1, 2}) {
       const std::vector<double> base = density_sums(in, equal, threads, Isa::baseline);
-      EXPECT_TRUE(same_bits(base, density_sums(in, equal, threads, Isa::avx2)));
+      for (const Isa isa : vector_copies()) {
+        EXPECT_TRUE(same_bits(base, density_sums(in, equal, threads, isa))) << sweeps::name(isa);
+      }
       EXPECT_GT(base[0], 1.0);  // 1 on entry, plus the neighbours' m f(q) > 0
       using sweeps::Viscosity;
       for (const Viscosity viscosity :
            {Viscosity::none, Viscosity::artificial, Viscosity::laminar, Viscosity::both}) {
         for (const bool continuity : {false, true}) {
           const ForceSums a = force_sums(in, viscosity, continuity, equal, threads, Isa::baseline);
-          const ForceSums b = force_sums(in, viscosity, continuity, equal, threads, Isa::avx2);
-          SCOPED_TRACE(::testing::Message()
-                       << "equal masses " << equal << ", viscosity " << static_cast<int>(viscosity)
-                       << ", continuity " << continuity << ", threads " << threads);
-          EXPECT_TRUE(same_bits(a.ax, b.ax));
-          EXPECT_TRUE(same_bits(a.ay, b.ay));
-          EXPECT_TRUE(same_bits(a.rate, b.rate));
-          EXPECT_TRUE(same_bits(a.heat, b.heat));
+          for (const Isa isa : vector_copies()) {
+            const ForceSums b = force_sums(in, viscosity, continuity, equal, threads, isa);
+            SCOPED_TRACE(::testing::Message()
+                         << sweeps::name(isa) << ", equal masses " << equal << ", viscosity "
+                         << static_cast<int>(viscosity) << ", continuity " << continuity
+                         << ", threads " << threads);
+            EXPECT_TRUE(same_bits(a.ax, b.ax));
+            EXPECT_TRUE(same_bits(a.ay, b.ay));
+            EXPECT_TRUE(same_bits(a.rate, b.rate));
+            EXPECT_TRUE(same_bits(a.heat, b.heat));
+          }
           EXPECT_NE(a.ax[0], 0.0);
           if (continuity) {
             EXPECT_NE(a.rate[0], 0.0);
@@ -172,13 +189,14 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBits) {
 }
 
 // The Wendland kernels and the density diffusion (with a hydrostatic part, with and without
-// gradients) give the baseline's bits too, for every kernel, with no, artificial or laminar
-// viscosity, equal and unequal masses, on 1 and 2 threads; the diffusion changes the rate,
-// and the gradients change it again. With diffusion the sweep writes no heating (the caller
-// takes it from the rates: DensityDiffusion.HeatingAccountsForTheInternalEnergyItChanges).
-TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
-  if (!sweeps::available(sweeps::Isa::avx2)) {
-    GTEST_SKIP() << "no AVX2 copy in this build or on this CPU";
+// gradients) give the baseline's bits in every vector copy too, for every kernel, with no,
+// artificial or laminar viscosity, equal and unequal masses, on 1 and 2 threads; the
+// diffusion changes the rate, and the gradients change it again. With diffusion the sweep
+// writes no heating (the caller takes it from the rates:
+// DensityDiffusion.HeatingAccountsForTheInternalEnergyItChanges).
+TEST(PairSweeps, EveryVectorCopyGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
+  if (vector_copies().empty()) {
+    GTEST_SKIP() << "no vector copy in this build or on this CPU";
   }
   using sweeps::Isa;
   for (const bool equal : {true, false}) {
@@ -194,8 +212,11 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
     for (const KernelKind kernel :
          {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
       for (const int threads : {1, 2}) {
-        EXPECT_TRUE(same_bits(density_sums(in, equal, threads, Isa::baseline, kernel),
-                              density_sums(in, equal, threads, Isa::avx2, kernel)));
+        for (const Isa isa : vector_copies()) {
+          EXPECT_TRUE(same_bits(density_sums(in, equal, threads, Isa::baseline, kernel),
+                                density_sums(in, equal, threads, isa, kernel)))
+              << sweeps::name(isa);
+        }
         for (const sweeps::Viscosity viscosity :
              {sweeps::Viscosity::none, sweeps::Viscosity::artificial, sweeps::Viscosity::laminar}) {
           for (const int form : {0, 1, 2}) {  // off, without and with gradients
@@ -204,15 +225,18 @@ TEST(PairSweeps, AvxTwoGivesTheBaselineBitsForEveryKernelAndTheDiffusion) {
                                 form != 0 ? &inverse : nullptr, form != 0 ? &scaled : nullptr};
             const ForceSums a =
                 force_sums(in, viscosity, true, equal, threads, Isa::baseline, extras);
-            const ForceSums b = force_sums(in, viscosity, true, equal, threads, Isa::avx2, extras);
-            SCOPED_TRACE(::testing::Message()
-                         << "equal masses " << equal << ", kernel " << static_cast<int>(kernel)
-                         << ", viscosity " << static_cast<int>(viscosity) << ", diffusion " << form
-                         << ", threads " << threads);
-            EXPECT_TRUE(same_bits(a.ax, b.ax));
-            EXPECT_TRUE(same_bits(a.ay, b.ay));
-            EXPECT_TRUE(same_bits(a.rate, b.rate));
-            EXPECT_TRUE(same_bits(a.heat, b.heat));
+            for (const Isa isa : vector_copies()) {
+              const ForceSums b = force_sums(in, viscosity, true, equal, threads, isa, extras);
+              SCOPED_TRACE(::testing::Message()
+                           << sweeps::name(isa) << ", equal masses " << equal << ", kernel "
+                           << static_cast<int>(kernel) << ", viscosity "
+                           << static_cast<int>(viscosity) << ", diffusion " << form << ", threads "
+                           << threads);
+              EXPECT_TRUE(same_bits(a.ax, b.ax));
+              EXPECT_TRUE(same_bits(a.ay, b.ay));
+              EXPECT_TRUE(same_bits(a.rate, b.rate));
+              EXPECT_TRUE(same_bits(a.heat, b.heat));
+            }
             if (diffusion != 0.0) {
               const ForceSums off = force_sums(in, viscosity, true, equal, threads, Isa::baseline,
                                                Extras{kernel, 0.0, nullptr});
@@ -285,12 +309,11 @@ bool same_bits(const ShiftResult& a, const ShiftResult& b) {
 }
 
 // The shift's sweep, each pair once in the row groups (as the force sweep): the same bits on
-// 1 and 2 threads, and in the AVX2 copy as in the baseline one, for every kernel, with and
+// 1 and 2 threads, and in each vector copy as in the baseline one, for every kernel, with and
 // without the velocity correction's sums, equal and unequal masses, and an anti-clumping
 // exponent by multiplication (4) and by std::pow (2.5).
 TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
   using sweeps::Isa;
-  const bool avx2 = sweeps::available(Isa::avx2);
   for (const bool equal : {true, false}) {
     const Inputs in(equal);
     for (const KernelKind kernel :
@@ -302,9 +325,11 @@ TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
                        << ", correct " << correct << ", exponent " << exponent);
           const ShiftResult one = shift_sums(in, correct, 1, Isa::baseline, kernel, exponent);
           EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, Isa::baseline, kernel, exponent)));
-          if (avx2) {
-            EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 1, Isa::avx2, kernel, exponent)));
-            EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, Isa::avx2, kernel, exponent)));
+          for (const Isa isa : vector_copies()) {
+            EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 1, isa, kernel, exponent)))
+                << sweeps::name(isa);
+            EXPECT_TRUE(same_bits(one, shift_sums(in, correct, 2, isa, kernel, exponent)))
+                << sweeps::name(isa);
           }
           EXPECT_NE(one[0][0], 0.0);  // the sweep ran (a jittered lattice)
           if (correct) {
@@ -317,8 +342,8 @@ TEST(PairSweeps, ShiftSumsAreTheSameOnEveryThreadCountAndInstructionSet) {
       }
     }
   }
-  if (!avx2)
-    std::printf("no AVX2 copy in this build or on this CPU: baseline on 1 and 2 threads only\n");
+  if (vector_copies().empty())
+    std::printf("no vector copy in this build or on this CPU: baseline on 1 and 2 threads only\n");
 }
 
 // The shift's sweep against the formulas written out (shifting.hpp) in plain doubles over
@@ -372,13 +397,12 @@ TEST(PairSweeps, ShiftSumsEqualTheFormulasOverAllPairs) {
 // The density sum the shift's sweep can take along (ShiftPairs::summation, for the shift's
 // mean density change with continuity density): the same bits as density_pairs() with
 // uniform false, for every pair of shift kernel and summation kernel, on 1 and 2 threads and
-// in both instruction sets; and the shift's own sums are those of a sweep without it.
+// in every instruction set's copy; and the shift's own sums are those of a sweep without it.
 TEST(PairSweeps, ShiftSweepsDensitySumIsTheDensitySweepsBits) {
   using sweeps::Isa;
   const Inputs in(false);
-  const std::vector<Isa> isas = sweeps::available(Isa::avx2)
-                                    ? std::vector<Isa>{Isa::baseline, Isa::avx2}
-                                    : std::vector<Isa>{Isa::baseline};
+  std::vector<Isa> isas = vector_copies();
+  isas.insert(isas.begin(), Isa::baseline);
   const std::array<KernelKind, 3> kernels = {KernelKind::cubic_spline, KernelKind::wendland_c2,
                                              KernelKind::wendland_c4};
   for (const KernelKind shift_kernel : kernels) {
@@ -430,12 +454,11 @@ GradientResult gradient_sums(const Inputs& in, int threads, sweeps::Isa isa, Ker
   return sums;
 }
 
-// The gradient's sweep: the same bits on 1 and 2 threads and in both instruction sets, for
+// The gradient's sweep: the same bits on 1 and 2 threads and in every instruction set, for
 // every kernel and equal or unequal masses; and the same bits as the shift's sweep gives for
 // B and, with rho for both velocity components, U's first row (the terms it replaces).
 TEST(PairSweeps, GradientSumsAreTheShiftSumsOfTheDensityOnEveryThreadCountAndInstructionSet) {
   using sweeps::Isa;
-  const bool avx2 = sweeps::available(Isa::avx2);
   for (const bool equal : {true, false}) {
     Inputs in(equal);
     for (const KernelKind kernel :
@@ -450,9 +473,9 @@ TEST(PairSweeps, GradientSumsAreTheShiftSumsOfTheDensityOnEveryThreadCountAndIns
         return true;
       };
       EXPECT_TRUE(same(gradient_sums(in, 2, Isa::baseline, kernel)));
-      if (avx2) {
-        EXPECT_TRUE(same(gradient_sums(in, 1, Isa::avx2, kernel)));
-        EXPECT_TRUE(same(gradient_sums(in, 2, Isa::avx2, kernel)));
+      for (const Isa isa : vector_copies()) {
+        EXPECT_TRUE(same(gradient_sums(in, 1, isa, kernel))) << sweeps::name(isa);
+        EXPECT_TRUE(same(gradient_sums(in, 2, isa, kernel))) << sweeps::name(isa);
       }
       Particles& p = in.s.particles;
       const std::vector<double> vx = p.vx, vy = p.vy;

@@ -373,9 +373,10 @@ TEST(Shifting, SameBitsOnEveryThreadCountAndInstructionSet) {
   const Result one = shifted(1, sweeps::Isa::baseline);
   EXPECT_GT(*std::max_element(one.shift_x.begin(), one.shift_x.end()), 0.0);
   std::vector<Result> others = {shifted(2, sweeps::Isa::baseline)};
-  if (sweeps::available(sweeps::Isa::avx2)) {
-    others.push_back(shifted(1, sweeps::Isa::avx2));
-    others.push_back(shifted(2, sweeps::Isa::avx2));
+  for (const sweeps::Isa isa : {sweeps::Isa::avx2, sweeps::Isa::avx512}) {
+    if (!sweeps::available(isa)) continue;
+    others.push_back(shifted(1, isa));
+    others.push_back(shifted(2, isa));
   }
   for (const Result& other : others) {
     EXPECT_TRUE(same_bits(one.particles.x, other.particles.x));

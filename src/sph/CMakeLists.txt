@@ -23,10 +23,11 @@ else()
   target_compile_options(sph_core PRIVATE -fopenmp-simd)
 endif()
 
-# The pair sweeps again for AVX2 (pair_sweeps.hpp), chosen at run time where the CPU has it:
-# on x86-64, in optimised builds (at -O0 the header functions it calls would be emitted as
-# AVX2 copies that the linker may use for everyone; tests/check_isa_object.sh checks).
-# -ffp-contract=off in both copies: no fused multiply-add, so both give the same bits.
+# The pair sweeps again for AVX2 and for AVX-512 (F, VL, DQ; two blocks of four a register:
+# pair_sweeps.inl BlockSink), chosen at run time where the CPU has them (pair_sweeps.hpp):
+# on x86-64, in optimised builds (at -O0 the header functions they call would be emitted as
+# AVX2 or AVX-512 copies that the linker may use for everyone; tests/check_isa_object.sh
+# checks). -ffp-contract=off in every copy: no fused multiply-add, so all give the same bits.
 set_source_files_properties(pair_sweeps_baseline.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Under AddressSanitizer, its use-after-scope instrumentation of the sweeps' many inlined
 # block temporaries made GCC 12 take about 6 minutes per sweep file (13 s without the
@@ -39,18 +40,29 @@ if(SPH_SANITIZE)
   set_property(SOURCE pair_sweeps_baseline.cpp APPEND PROPERTY COMPILE_OPTIONS
                ${sph_sweep_sanitize_options})
 endif()
-if(SPH_AVX2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  add_library(sph_pair_sweeps_avx2 OBJECT pair_sweeps_avx2.cpp)
-  target_include_directories(sph_pair_sweeps_avx2 PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(sph_pair_sweeps_avx2 PRIVATE sph_warnings)
-  target_compile_options(sph_pair_sweeps_avx2 PRIVATE -mavx2 -ffp-contract=off -fno-math-errno
-                                                      ${sph_sweep_sanitize_options})
-  target_compile_definitions(sph_pair_sweeps_avx2 PRIVATE $<$<NOT:$<CONFIG:Debug>>:SPH_AVX2_SWEEPS>)
-  target_compile_definitions(sph_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:SPH_AVX2_SWEEPS>)
+# sph_sweep_copy(isa DEFINITION flags...): pair_sweeps_<isa>.cpp as an object library
+# compiled with the flags, its entry points enabled by DEFINITION in it and in sph_core.
+function(sph_sweep_copy isa definition)
+  set(target sph_pair_sweeps_${isa})
+  add_library(${target} OBJECT pair_sweeps_${isa}.cpp)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE sph_warnings)
+  target_compile_options(${target} PRIVATE ${ARGN} -ffp-contract=off -fno-math-errno
+                                           ${sph_sweep_sanitize_options})
+  target_compile_definitions(${target} PRIVATE $<$<NOT:$<CONFIG:Debug>>:${definition}>)
+  target_compile_definitions(sph_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:${definition}>)
   if(SPH_OPENMP)
-    target_link_libraries(sph_pair_sweeps_avx2 PRIVATE OpenMP::OpenMP_CXX)
+    target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)
   else()
-    target_compile_options(sph_pair_sweeps_avx2 PRIVATE -fopenmp-simd)
+    target_compile_options(${target} PRIVATE -fopenmp-simd)
   endif()
-  target_sources(sph_core PRIVATE $<TARGET_OBJECTS:sph_pair_sweeps_avx2>)
+  target_sources(sph_core PRIVATE $<TARGET_OBJECTS:${target}>)
+endfunction()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  if(SPH_AVX2)
+    sph_sweep_copy(avx2 SPH_AVX2_SWEEPS -mavx2)
+  endif()
+  if(SPH_AVX512)
+    sph_sweep_copy(avx512 SPH_AVX512_SWEEPS -mavx512f -mavx512vl -mavx512dq)
+  endif()
 endif()

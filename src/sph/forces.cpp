@@ -637,16 +637,33 @@ bool available(Isa isa) {
 #else
       return false;
 #endif
+    case Isa::avx512:
+#ifdef SPH_AVX512_SWEEPS
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+             __builtin_cpu_supports("avx512dq");
+#else
+      return false;
+#endif
   }
   return false;
 }
 
 const char* name(Isa isa) {
-  return isa == Isa::avx2 ? "avx2" : "baseline";
+  switch (isa) {
+    case Isa::avx2:
+      return "avx2";
+    case Isa::avx512:
+      return "avx512";
+    case Isa::baseline:
+      break;
+  }
+  return "baseline";
 }
 
 Isa best_isa() {
-  static const Isa best = available(Isa::avx2) ? Isa::avx2 : Isa::baseline;
+  static const Isa best = available(Isa::avx512) ? Isa::avx512
+                          : available(Isa::avx2) ? Isa::avx2
+                                                 : Isa::baseline;
   return best;
 }
 
@@ -658,6 +675,9 @@ void require(Isa isa) {
 
 void density_pairs(const DensityPairs& in, Isa isa) {
   require(isa);
+#ifdef SPH_AVX512_SWEEPS
+  if (isa == Isa::avx512) return avx512::density_pairs(in);
+#endif
 #ifdef SPH_AVX2_SWEEPS
   if (isa == Isa::avx2) return avx2::density_pairs(in);
 #endif
@@ -666,6 +686,9 @@ void density_pairs(const DensityPairs& in, Isa isa) {
 
 void force_pairs(const ForcePairs& in, Isa isa) {
   require(isa);
+#ifdef SPH_AVX512_SWEEPS
+  if (isa == Isa::avx512) return avx512::force_pairs(in);
+#endif
 #ifdef SPH_AVX2_SWEEPS
   if (isa == Isa::avx2) return avx2::force_pairs(in);
 #endif
@@ -674,6 +697,9 @@ void force_pairs(const ForcePairs& in, Isa isa) {
 
 void shift_pairs(const ShiftPairs& in, Isa isa) {
   require(isa);
+#ifdef SPH_AVX512_SWEEPS
+  if (isa == Isa::avx512) return avx512::shift_pairs(in);
+#endif
 #ifdef SPH_AVX2_SWEEPS
   if (isa == Isa::avx2) return avx2::shift_pairs(in);
 #endif
@@ -682,6 +708,9 @@ void shift_pairs(const ShiftPairs& in, Isa isa) {
 
 void gradient_pairs(const GradientPairs& in, Isa isa) {
   require(isa);
+#ifdef SPH_AVX512_SWEEPS
+  if (isa == Isa::avx512) return avx512::gradient_pairs(in);
+#endif
 #ifdef SPH_AVX2_SWEEPS
   if (isa == Isa::avx2) return avx2::gradient_pairs(in);
 #endif

@@ -2,13 +2,15 @@
 /// \file pair_sweeps.hpp
 /// The pair sweeps: the two of a force evaluation (forces.hpp), the density gradient of
 /// Antuono's diffusion (ForceEvaluator::density_gradient) and particle shifting's
-/// (shifting.hpp), compiled twice: for baseline x86-64 and for AVX2, chosen at run time by
-/// what the CPU has.
+/// (shifting.hpp), compiled three times: for baseline x86-64, for AVX2 and for AVX-512, chosen
+/// at run time by what the CPU has.
 ///
-/// Both copies run the pair loops on blocks of four neighbours (two SSE2 registers, or one AVX2
-/// register) with the same operations on each lane in the same order, no fused
-/// multiply-add, and the four lanes summed as (l0 + l1) + (l2 + l3): the two give the same bits
-/// (tests/pair_sweeps_test.cpp), so a result does not depend on the CPU it ran on.
+/// All copies run the pair loops on blocks of four neighbours (two SSE2 registers, one AVX2
+/// register, or with AVX-512 two blocks as the halves of one register of eight) with the
+/// same operations on each lane in the same order, no fused multiply-add, each block's
+/// terms added to a particle's sums in the same order, and the four lanes summed as
+/// (l0 + l1) + (l2 + l3): they give the same bits (tests/pair_sweeps_test.cpp), so a result
+/// does not depend on the CPU it ran on.
 
 #include <cstdint>
 
@@ -172,13 +174,14 @@ struct GradientPairs {
 };
 
 /// The instruction sets the sweeps are compiled for.
-enum class Isa { baseline, avx2 };
+enum class Isa { baseline, avx2, avx512 };
 
 /// Whether this build has the `isa` sweeps and this CPU can run them.
 bool available(Isa isa);
-/// The fastest available: avx2 where the CPU has it.
+/// The fastest available: avx512 where the CPU has it (AVX-512 F, VL and DQ), else avx2
+/// where it has that.
 Isa best_isa();
-/// "baseline" or "avx2".
+/// "baseline", "avx2" or "avx512".
 const char* name(Isa isa);
 
 void density_pairs(const DensityPairs& in, Isa isa = best_isa());
@@ -199,5 +202,11 @@ void force_pairs(const ForcePairs& in);
 void shift_pairs(const ShiftPairs& in);
 void gradient_pairs(const GradientPairs& in);
 }  // namespace avx2
+namespace avx512 {
+void density_pairs(const DensityPairs& in);
+void force_pairs(const ForcePairs& in);
+void shift_pairs(const ShiftPairs& in);
+void gradient_pairs(const GradientPairs& in);
+}  // namespace avx512
 
 }  // namespace sph::sweeps

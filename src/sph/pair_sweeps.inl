@@ -13,6 +13,10 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <experimental/simd>
 #pragma GCC diagnostic pop
+#ifdef __AVX512F__
+#include <immintrin.h>
+#endif
+#include <tuple>
 
 #include "pair_sweeps.hpp"
 #include "spline_pieces.hpp"
@@ -136,6 +140,88 @@ template <class T>
   v.copy_to(p, stdx::element_aligned);
 }
 
+/// A pair term's entry of neighbour j (one lane, or the block of lanes from j) in the body
+/// of a pair loop, and the additions to it: load, add and store, in that order.
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p, std::uint32_t j) {
+  return load<T>(p + j);
+}
+template <class T>
+[[gnu::always_inline]] inline void add_to(double* p, std::uint32_t j, const T& v) {
+  store(p + j, load<T>(p + j) + v);
+}
+template <class T>
+[[gnu::always_inline]] inline void subtract_from(double* p, std::uint32_t j, const T& v) {
+  store(p + j, load<T>(p + j) - v);
+}
+
+#ifdef __AVX512F__
+// With AVX-512, two blocks of four go through a body together, as the two halves of one
+// register of eight (BlockSink): the arithmetic is lane by lane, as for one block at a
+// time, but each instruction does eight lanes, not four (on the AMD EPYC Zen 5 of
+// docs/PERFORMANCE.md a vsqrtpd or vdivpd on eight doubles costs what one on four does).
+// The two blocks' sums and their entries of j then receive their terms in the order they
+// would one block after the other, so the bits are the other copies'.
+#define SPH_PAIRED_BLOCKS 1
+using Vector8 = stdx::simd<double, stdx::simd_abi::deduce_t<double, 8>>;
+static_assert(Vector8::size() == 2 * kBlock && kParts == 1);
+
+/// The two blocks of a paired body call: the first (the low four lanes) from `low`, the
+/// second from `high`. They may overlap (a segment's last block, whose overlapping lanes
+/// are outside the support and add zero), so their entries are added to low first.
+struct BlockPair {
+  std::uint32_t low, high;
+};
+
+[[gnu::always_inline]] inline Vector8 concat_of(const Vector& low, const Vector& high) {
+  return Vector8(_mm512_insertf64x4(_mm512_castpd256_pd512(static_cast<__m256d>(low)),
+                                    static_cast<__m256d>(high), 1));
+}
+[[gnu::always_inline]] inline Vector low_of(const Vector8& v) {
+  return Vector(_mm512_castpd512_pd256(static_cast<__m512d>(v)));
+}
+[[gnu::always_inline]] inline Vector high_of(const Vector8& v) {
+  return Vector(_mm512_extractf64x4_pd(static_cast<__m512d>(v), 1));
+}
+[[gnu::always_inline]] inline Vector8 sqrt_of(const Vector8& a) {
+  return stdx::sqrt(a);
+}
+[[gnu::always_inline]] inline Vector8 max_of(const Vector8& a, const Vector8& b) {
+  return stdx::max(a, b);
+}
+[[gnu::always_inline]] inline Vector8 min_of(const Vector8& a, const Vector8& b) {
+  return stdx::min(a, b);
+}
+/// Two blocks of four one after the other: the eight lanes from j.
+struct BlockSpan {
+  std::uint32_t j;
+};
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p, BlockSpan j) {
+  static_assert(std::is_same_v<T, Vector8>);
+  return Vector8(p + j.j, stdx::element_aligned);
+}
+[[gnu::always_inline]] inline void add_to(double* p, BlockSpan j, const Vector8& v) {
+  (load<Vector8>(p, j) + v).copy_to(p + j.j, stdx::element_aligned);
+}
+[[gnu::always_inline]] inline void subtract_from(double* p, BlockSpan j, const Vector8& v) {
+  (load<Vector8>(p, j) - v).copy_to(p + j.j, stdx::element_aligned);
+}
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p, BlockPair j) {
+  static_assert(std::is_same_v<T, Vector8>);
+  return concat_of(load<Vector>(p + j.low), load<Vector>(p + j.high));
+}
+[[gnu::always_inline]] inline void add_to(double* p, BlockPair j, const Vector8& v) {
+  add_to(p, j.low, low_of(v));
+  add_to(p, j.high, high_of(v));
+}
+[[gnu::always_inline]] inline void subtract_from(double* p, BlockPair j, const Vector8& v) {
+  subtract_from(p, j.low, low_of(v));
+  subtract_from(p, j.high, high_of(v));
+}
+#endif
+
 /// The four lanes of a block's sums (one value per register) in a fixed order, the same for
 /// every instruction set: (l0 + l1) + (l2 + l3).
 template <class Sums, class Member>
@@ -160,11 +246,11 @@ template <class Sums, class Member>
 /// entries of this segment's own particles, which no other thread writes meanwhile). Only
 /// a segment shorter than four goes one neighbour at a time with T = double (part = 0.0):
 /// a block there would load and store particles outside the segment.
-template <class Body>
+template <bool kPaired = true, class Sink, class Body>
 [[gnu::always_inline]] inline void for_each_block(std::uint32_t j0, std::uint32_t j1,
                                                   const double* x, const double* y, double xi,
                                                   double yi, double sx, double sy, double skip_r2,
-                                                  Body&& body) {
+                                                  Sink& sink, const Body& body) {
   // The four r2 of the block at j, lanes of index < done (0 .. 3) outside the support; true
   // when the block is all outside.
   auto separations = [&](std::uint32_t j, std::uint32_t done, std::array<Vector, kParts> & dx,
@@ -184,19 +270,46 @@ template <class Body>
     return outside;
   };
   std::uint32_t j = j0;
+#ifdef SPH_PAIRED_BLOCKS
+  if constexpr (kPaired) {
+    // Two whole blocks a call while there are two, on eight lanes: skipped when all eight are
+    // outside (a block of four all outside, which the other copies skip, adds only zeros here).
+    for (; j1 - j >= 2 * kBlock; j += 2 * kBlock) {
+      const Vector8 dx = (xi - load<Vector8>(x, BlockSpan{j})) - sx;
+      const Vector8 dy = (yi - load<Vector8>(y, BlockSpan{j})) - sy;
+      const Vector8 r2 = dx * dx + dy * dy;
+      if (stdx::all_of(r2 >= Vector8(skip_r2))) continue;
+      sink.pair(BlockSpan{j}, dx, dy, r2, body);
+    }
+    if (j == j1) return;
+    if (j1 - j > kBlock) {
+      // One whole block and the segment's last four as one call: the last four's lanes that
+      // the whole block took (the first j + kBlock - last) are outside.
+      const std::uint32_t last = j1 - kBlock;
+      const BlockPair at{j, last};
+      const Vector8 dx = (xi - load<Vector8>(x, at)) - sx, dy = (yi - load<Vector8>(y, at)) - sy;
+      Vector8 r2 = dx * dx + dy * dy;
+      const Vector8 lane([](auto l) { return static_cast<double>(l); });
+      stdx::where(lane >= Vector8(static_cast<double>(kBlock)) &&
+                      lane < Vector8(static_cast<double>(2 * kBlock + j - last)),
+                  r2) = Vector8(4.0 * skip_r2);
+      if (stdx::all_of(r2 >= Vector8(skip_r2))) return;
+      sink.pair(at, dx, dy, r2, body);
+      return;
+    }
+  }
+#endif
   for (; j < j1 && j1 - j >= kBlock; j += kBlock) {
     std::array<Vector, kParts> dx, dy, r2;
     if (separations(j, 0, dx, dy, r2)) continue;
-    body(j, Part<0>{}, dx[0], dy[0], r2[0]);
-    if constexpr (kParts == 2) body(j + kWidth, Part<1>{}, dx[1], dy[1], r2[1]);
+    sink.one(j, dx, dy, r2, body);
   }
   if (j == j1) return;
   if (j1 - j0 >= kBlock) {
     const std::uint32_t last = j1 - kBlock;
     std::array<Vector, kParts> dx, dy, r2;
     if (separations(last, j - last, dx, dy, r2)) return;
-    body(last, Part<0>{}, dx[0], dy[0], r2[0]);
-    if constexpr (kParts == 2) body(last + kWidth, Part<1>{}, dx[1], dy[1], r2[1]);
+    sink.one(last, dx, dy, r2, body);
     return;
   }
   for (; j < j1; ++j) {
@@ -207,24 +320,85 @@ template <class Body>
   }
 }
 
+/// The part tag of a paired body call (BlockSink): the sums of its eight lanes.
+template <class Wide>
+struct Paired {
+  Wide* sums;
+};
+
 /// The sums a body call adds to: the register's set for a vector call, the scalar set
-/// for a scalar one.
+/// for a scalar one, a paired call's own (BlockSink).
 template <class PartTag, class Vectors, class Scalar>
-[[gnu::always_inline]] inline auto& part_of(PartTag, Vectors& vector_parts, Scalar& scalar_part) {
+[[gnu::always_inline]] inline auto& part_of(PartTag tag, Vectors& vector_parts,
+                                            Scalar& scalar_part) {
   if constexpr (std::is_same_v<PartTag, double>) {
     return scalar_part;
+  } else if constexpr (requires { tag.sums; }) {
+    return *tag.sums;
   } else {
     return vector_parts[PartTag::index];
   }
 }
 
+/// Where a particle's blocks go (for_each_block): to the pair loop's body, and then, for a
+/// call on eight lanes, to the particle's sums. `Sums` are its sets of lane sums
+/// (std::array<S<Vector>, kParts>, S one of the Sum structs below). one(): a block of four
+/// as kParts calls (Part<k>). pair() (with AVX-512, SPH_PAIRED_BLOCKS): two blocks of four
+/// as one call on eight lanes, the first block the low half (BlockPair); the body adds its
+/// terms to a zeroed set of eight-lane sums (Paired), which are then added to the
+/// particle's as (sum + low half) + high half, so the particle's sums take the two blocks'
+/// terms in the order one block after the other would. That needs each sum added to at
+/// most once per body call (x + (0 + t) is x + t, but ((x + a) + b) is not x + (a + b)):
+/// every body below adds one term to each of its sums.
+template <class Sums>
+class BlockSink {
+ public:
+  explicit BlockSink(Sums& sums) : sums_(sums) {}
+
+  template <class Body>
+  [[gnu::always_inline]] void one(std::uint32_t j, const std::array<Vector, kParts>& dx,
+                                  const std::array<Vector, kParts>& dy,
+                                  const std::array<Vector, kParts>& r2, const Body& body) {
+    body(j, Part<0>{}, dx[0], dy[0], r2[0]);
+    if constexpr (kParts == 2) body(j + kWidth, Part<1>{}, dx[1], dy[1], r2[1]);
+  }
+
+#ifdef SPH_PAIRED_BLOCKS
+  template <class At, class Body>
+  [[gnu::always_inline]] void pair(At at, const Vector8& dx, const Vector8& dy, const Vector8& r2,
+                                   const Body& body) {
+    Wide pair{};
+    body(at, Paired<Wide>{&pair}, dx, dy, r2);
+    std::apply(
+        [&](auto&... sum) {
+          std::apply(
+              [&](const auto&... half) { ((sum = (sum + low_of(half)) + high_of(half)), ...); },
+              pair.tie());
+        },
+        sums_[0].tie());
+  }
+#endif
+
+ private:
+  [[maybe_unused]] Sums& sums_;
+#ifdef SPH_PAIRED_BLOCKS
+  template <class S>
+  struct Widened;
+  template <template <class> class S>
+  struct Widened<S<Vector>> {
+    using type = S<Vector8>;
+  };
+  using Wide = typename Widened<typename Sums::value_type>::type;
+#endif
+};
+
 /// The mass of j in a pair term: 1 when all are equal (kUniform; multiplied in afterwards).
-template <bool kUniform, class T>
-[[gnu::always_inline]] inline T mass_of(const double* mass) {
+template <bool kUniform, class T, class Index>
+[[gnu::always_inline]] inline T mass_of(const double* mass, Index j) {
   if constexpr (kUniform) {
     return T(1.0);
   } else {
-    return load<T>(mass);
+    return load<T>(mass, j);
   }
 }
 
@@ -233,10 +407,12 @@ template <bool kUniform, class T>
 template <class T>
 struct Sum {
   T value = T(0.0);
+  auto tie() { return std::tie(value); }
 };
 template <class T>
 struct PairSums {
   T ax = T(0.0), ay = T(0.0), rate = T(0.0), heat = T(0.0);
+  auto tie() { return std::tie(ax, ay, rate, heat); }
 };
 
 /// (S-11) rho_i = sum_j m_j W_ij, each pair once: W_ij = W_ji adds m_j W to rho_i and
@@ -259,16 +435,17 @@ void density_impl(const DensityPairs& in) {
           const double xi = x[i], yi = y[i], mi = kUniform ? 1.0 : mass[i];
           std::array<Sum<Vector>, kParts> vector_sums{};
           Sum<double> scalar_sum;
+          const auto body = [&](auto j, auto part, auto, auto, auto r2)
+              __attribute__((always_inline)) {
+            using T = decltype(r2);
+            const T w = Shape::value(sqrt_of(r2) * inv_h);
+            part_of(part, vector_sums, scalar_sum).value += mass_of<kUniform, T>(mass, j) * w;
+            add_to(sum, j, mi * w);
+          };
+          BlockSink sink(vector_sums);
           for_each_forward_segment(
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(j0, j1, x, y, xi, yi, sx, sy, skip_r2,
-                               [&](std::uint32_t j, auto part, auto, auto, auto r2) {
-                                 using T = decltype(r2);
-                                 const T w = Shape::value(sqrt_of(r2) * inv_h);
-                                 part_of(part, vector_sums, scalar_sum).value +=
-                                     mass_of<kUniform, T>(mass + j) * w;
-                                 store(sum + j, load<T>(sum + j) + mi * w);
-                               });
+                for_each_block(j0, j1, x, y, xi, yi, sx, sy, skip_r2, sink, body);
               });
           sum[i] += sum_of(vector_sums, &Sum<Vector>::value) + scalar_sum.value;
         }
@@ -338,75 +515,87 @@ void force_impl(const ForcePairs& in) {
               kGradient ? gradient_y[i] + diffusion_ky : diffusion_ky;
           std::array<PairSums<Vector>, kParts> vector_sums{};
           PairSums<double> scalar_sums;
+          const auto body = [&](auto j, auto part, auto dx, auto dy, auto r2)
+              __attribute__((always_inline)) {
+            using T = decltype(r2);
+            auto& sums = part_of(part, vector_sums, scalar_sums);
+            const T r = sqrt_of(r2);
+            const T f = Shape::gradient_factor(r, r * inv_h, gradient_norm, inv_h);
+            const T mj = mass_of<kUniform, T>(mass, j);
+            const T pj_over_rho2 = load<T>(p_over_rho2, j);
+            T term = pi_over_rho2 + pj_over_rho2;
+            // The laminar term's parts of i's sums, added below with the others' (one
+            // addition to each sum a call: BlockSink).
+            [[maybe_unused]] T laminar_x{}, laminar_y{}, laminar_heat{};
+            if constexpr (kViscosity || kContinuity) {
+              const T dvx = vxi - load<T>(vx, j), dvy = vyi - load<T>(vy, j);
+              [[maybe_unused]] const T v_dot_r = dvx * dx + dvy * dy;
+              [[maybe_unused]] const T v_dot_grad = f * v_dot_r;
+              if constexpr (kLaminar) {
+                // Morris, Fox & Zhu (1997) eq. 8 with mu = rho nu (ForcePairs::
+                // kinematic_viscosity): K v_ij with r_ij . grad_i W_ij = f r^2,
+                // K = nu (rho_i + rho_j) f r^2 / (rho_i rho_j (r^2 + eta_l^2 h^2)) <= 0,
+                // equal and opposite on i and j; the pair loses -m_i m_j K |v_ij|^2.
+                const T rhoj = load<T>(density, j);
+                const T k = nu * (rhoi + rhoj) * (f * r2) / ((rhoi * rhoj) * (r2 + laminar_guard));
+                const T kvx = k * dvx, kvy = k * dvy;
+                laminar_x = mj * kvx;
+                laminar_y = mj * kvy;
+                subtract_from(ax, j, mi * kvx);
+                subtract_from(ay, j, mi * kvy);
+                if constexpr (kPairHeat) laminar_heat = mj * (kvx * dvx + kvy * dvy);
+                if constexpr (kPairHeat && !kArtificial) sums.heat -= laminar_heat;
+              }
+              if constexpr (kArtificial) {
+                // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
+                // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
+                const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
+                const T viscous =
+                    (-alpha_c * mu + beta * mu * mu) / (0.5 * (rhoi + load<T>(density, j)));
+                term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
+                if constexpr (kPairHeat && kLaminar) {
+                  sums.heat += mj * viscous * v_dot_grad - laminar_heat;
+                } else if constexpr (kPairHeat) {
+                  sums.heat += mj * viscous * v_dot_grad;
+                }
+              }
+              if constexpr (kContinuity && !kDiffusion) {
+                sums.rate += mj * v_dot_grad;  // (S-3)
+                add_to(density_rate, j, mi * v_dot_grad);
+              }
+              if constexpr (kDiffusion) {
+                // s = C psi_ij . grad_i W_ij (ForcePairs::diffusion): Molteni &
+                // Colagrossi (2009) with (r_j - r_i) . r_ij / r^2 = -1, less Antuono et
+                // al.'s (2010) gradients or Fourtakas et al.'s (2019) hydrostatic part.
+                T gx = gxi, gy = gyi;
+                if constexpr (kGradient) {
+                  gx += load<T>(gradient_x, j);
+                  gy += load<T>(gradient_y, j);
+                }
+                T g_dot_r = gx * dx + gy * dy;
+                if constexpr (kGradient) g_dot_r *= diffusion;
+                const T s = f * ((ai - load<T>(diffusion_density, j)) - g_dot_r);
+                const T to_i = s * load<T>(inverse_density, j);  // D_i's term / m_j
+                const T to_j = s * inv_rhoi;                     // -D_j's term / m_i
+                sums.rate += mj * (v_dot_grad + to_i);           // (S-3) + D_i
+                add_to(density_rate, j, mi * (v_dot_grad - to_j));
+              }
+            }
+            const T tgx = term * f * dx, tgy = term * f * dy;
+            if constexpr (kLaminar) {
+              sums.ax += laminar_x - mj * tgx;
+              sums.ay += laminar_y - mj * tgy;
+            } else {
+              sums.ax -= mj * tgx;
+              sums.ay -= mj * tgy;
+            }
+            add_to(ax, j, mi * tgx);
+            add_to(ay, j, mi * tgy);
+          };
+          BlockSink sink(vector_sums);
           for_each_forward_segment(
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(
-                    j0, j1, x, y, xi, yi, sx, sy, skip_r2,
-                    [&](std::uint32_t j, auto part, auto dx, auto dy, auto r2) {
-                      using T = decltype(r2);
-                      auto& sums = part_of(part, vector_sums, scalar_sums);
-                      const T r = sqrt_of(r2);
-                      const T f = Shape::gradient_factor(r, r * inv_h, gradient_norm, inv_h);
-                      const T mj = mass_of<kUniform, T>(mass + j);
-                      const T pj_over_rho2 = load<T>(p_over_rho2 + j);
-                      T term = pi_over_rho2 + pj_over_rho2;
-                      if constexpr (kViscosity || kContinuity) {
-                        const T dvx = vxi - load<T>(vx + j), dvy = vyi - load<T>(vy + j);
-                        [[maybe_unused]] const T v_dot_r = dvx * dx + dvy * dy;
-                        [[maybe_unused]] const T v_dot_grad = f * v_dot_r;
-                        if constexpr (kLaminar) {
-                          // Morris, Fox & Zhu (1997) eq. 8 with mu = rho nu (ForcePairs::
-                          // kinematic_viscosity): K v_ij with r_ij . grad_i W_ij = f r^2,
-                          // K = nu (rho_i + rho_j) f r^2 / (rho_i rho_j (r^2 + eta_l^2 h^2)) <= 0,
-                          // equal and opposite on i and j; the pair loses -m_i m_j K |v_ij|^2.
-                          const T rhoj = load<T>(density + j);
-                          const T k = nu * (rhoi + rhoj) * (f * r2) /
-                                      ((rhoi * rhoj) * (r2 + laminar_guard));
-                          const T kvx = k * dvx, kvy = k * dvy;
-                          sums.ax += mj * kvx;
-                          sums.ay += mj * kvy;
-                          store(ax + j, load<T>(ax + j) - mi * kvx);
-                          store(ay + j, load<T>(ay + j) - mi * kvy);
-                          if constexpr (kPairHeat) sums.heat -= mj * (kvx * dvx + kvy * dvy);
-                        }
-                        if constexpr (kArtificial) {
-                          // (S-20, S-21), Monaghan (1992): Pi_ij only for approaching pairs
-                          // (min(v.r, 0) makes mu, and so Pi, zero for receding ones).
-                          const T mu = h * min_of(v_dot_r, T(0.0)) / (r2 + eta2_h2);
-                          const T viscous = (-alpha_c * mu + beta * mu * mu) /
-                                            (0.5 * (rhoi + load<T>(density + j)));
-                          term += viscous;  // erratum 2: Pi_ij is added outside c^2/gamma
-                          if constexpr (kPairHeat) sums.heat += mj * viscous * v_dot_grad;
-                        }
-                        if constexpr (kContinuity && !kDiffusion) {
-                          sums.rate += mj * v_dot_grad;  // (S-3)
-                          store(density_rate + j, load<T>(density_rate + j) + mi * v_dot_grad);
-                        }
-                        if constexpr (kDiffusion) {
-                          // s = C psi_ij . grad_i W_ij (ForcePairs::diffusion): Molteni &
-                          // Colagrossi (2009) with (r_j - r_i) . r_ij / r^2 = -1, less Antuono et
-                          // al.'s (2010) gradients or Fourtakas et al.'s (2019) hydrostatic part.
-                          T gx = gxi, gy = gyi;
-                          if constexpr (kGradient) {
-                            gx += load<T>(gradient_x + j);
-                            gy += load<T>(gradient_y + j);
-                          }
-                          T g_dot_r = gx * dx + gy * dy;
-                          if constexpr (kGradient) g_dot_r *= diffusion;
-                          const T s = f * ((ai - load<T>(diffusion_density + j)) - g_dot_r);
-                          const T to_i = s * load<T>(inverse_density + j);  // D_i's term / m_j
-                          const T to_j = s * inv_rhoi;                      // -D_j's term / m_i
-                          sums.rate += mj * (v_dot_grad + to_i);            // (S-3) + D_i
-                          store(density_rate + j,
-                                load<T>(density_rate + j) + mi * (v_dot_grad - to_j));
-                        }
-                      }
-                      const T tgx = term * f * dx, tgy = term * f * dy;
-                      sums.ax -= mj * tgx;
-                      sums.ay -= mj * tgy;
-                      store(ax + j, load<T>(ax + j) + mi * tgx);
-                      store(ay + j, load<T>(ay + j) + mi * tgy);
-                    });
+                for_each_block(j0, j1, x, y, xi, yi, sx, sy, skip_r2, sink, body);
               });
           using Sums = PairSums<Vector>;
           ax[i] += sum_of(vector_sums, &Sums::ax) + scalar_sums.ax;
@@ -452,6 +641,7 @@ struct ShiftLanes {
   T bxx = T(0.0), bxy = T(0.0), byy = T(0.0);  // -V (r_i - r_j) (x) grad W (symmetric)
   T uxx = T(0.0), uxy = T(0.0), uyx = T(0.0), uyy = T(0.0);  // V (v_j - v_i) (x) grad W
   T summation = T(0.0);                                      // m f(q) (ShiftPairs::summation)
+  auto tie() { return std::tie(gx, gy, bxx, bxy, byy, uxx, uxy, uyx, uyy, summation); }
 };
 
 /// The shift sweep's SumShape when it sums no density (ShiftPairs::summation null).
@@ -507,55 +697,55 @@ void shift_impl(const ShiftPairs& in) {
           [[maybe_unused]] const double vyi = kCorrect ? vy[i] : 0.0;
           std::array<ShiftLanes<Vector>, kParts> vector_sums{};
           ShiftLanes<double> scalar_sums;
+          const auto body = [&](auto j, auto part, auto dx, auto dy, auto r2)
+              __attribute__((always_inline)) {
+            using T = decltype(r2);
+            auto& lanes = part_of(part, vector_sums, scalar_sums);
+            const T r = sqrt_of(r2);
+            const T q = r * inv_h;
+            const T f = Shape::gradient_factor(r, q, gradient_norm, inv_h);
+            const T gwx = f * dx, gwy = f * dy;  // (dx, dy) = r_i - r_j
+            const T w = Shape::value(q);
+            const T volume_j = load<T>(volumes, j);
+            const T weight_i =
+                volume_j *
+                (1.0 + anti_clumping * power_of<kWhole>(w * inverse_reference_i, whole, exponent));
+            const T weight_j =
+                volume_i *
+                (1.0 + anti_clumping *
+                           power_of<kWhole>(w * load<T>(inverse_reference, j), whole, exponent));
+            lanes.gx += weight_i * gwx;
+            lanes.gy += weight_i * gwy;
+            subtract_from(gradient_x, j, weight_j * gwx);
+            subtract_from(gradient_y, j, weight_j * gwy);
+            if constexpr (kCorrect) {
+              lanes.bxx -= volume_j * dx * gwx;
+              lanes.bxy -= volume_j * dx * gwy;
+              lanes.byy -= volume_j * dy * gwy;
+              subtract_from(moment_xx, j, volume_i * dx * gwx);
+              subtract_from(moment_xy, j, volume_i * dx * gwy);
+              subtract_from(moment_yy, j, volume_i * dy * gwy);
+              const T dvx = load<T>(vx, j) - vxi, dvy = load<T>(vy, j) - vyi;
+              lanes.uxx += volume_j * dvx * gwx;
+              lanes.uxy += volume_j * dvx * gwy;
+              lanes.uyx += volume_j * dvy * gwx;
+              lanes.uyy += volume_j * dvy * gwy;
+              add_to(velocity_xx, j, volume_i * dvx * gwx);
+              add_to(velocity_xy, j, volume_i * dvx * gwy);
+              add_to(velocity_yx, j, volume_i * dvy * gwx);
+              add_to(velocity_yy, j, volume_i * dvy * gwy);
+            }
+            if constexpr (kSum) {
+              // density_impl's terms (uniform false), q as there: sqrt(r2) / h.
+              const T ws = SumShape::value(q);
+              lanes.summation += load<T>(mass, j) * ws;
+              add_to(summation, j, mi * ws);
+            }
+          };
+          BlockSink sink(vector_sums);
           for_each_forward_segment(
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(
-                    j0, j1, x, y, xi, yi, sx, sy, skip_r2,
-                    [&](std::uint32_t j, auto part, auto dx, auto dy, auto r2) {
-                      using T = decltype(r2);
-                      auto& lanes = part_of(part, vector_sums, scalar_sums);
-                      const T r = sqrt_of(r2);
-                      const T q = r * inv_h;
-                      const T f = Shape::gradient_factor(r, q, gradient_norm, inv_h);
-                      const T gwx = f * dx, gwy = f * dy;  // (dx, dy) = r_i - r_j
-                      const T w = Shape::value(q);
-                      const T volume_j = load<T>(volumes + j);
-                      const T weight_i =
-                          volume_j *
-                          (1.0 + anti_clumping *
-                                     power_of<kWhole>(w * inverse_reference_i, whole, exponent));
-                      const T weight_j =
-                          volume_i * (1.0 + anti_clumping *
-                                                power_of<kWhole>(w * load<T>(inverse_reference + j),
-                                                                 whole, exponent));
-                      lanes.gx += weight_i * gwx;
-                      lanes.gy += weight_i * gwy;
-                      store(gradient_x + j, load<T>(gradient_x + j) - weight_j * gwx);
-                      store(gradient_y + j, load<T>(gradient_y + j) - weight_j * gwy);
-                      if constexpr (kCorrect) {
-                        lanes.bxx -= volume_j * dx * gwx;
-                        lanes.bxy -= volume_j * dx * gwy;
-                        lanes.byy -= volume_j * dy * gwy;
-                        store(moment_xx + j, load<T>(moment_xx + j) - volume_i * dx * gwx);
-                        store(moment_xy + j, load<T>(moment_xy + j) - volume_i * dx * gwy);
-                        store(moment_yy + j, load<T>(moment_yy + j) - volume_i * dy * gwy);
-                        const T dvx = load<T>(vx + j) - vxi, dvy = load<T>(vy + j) - vyi;
-                        lanes.uxx += volume_j * dvx * gwx;
-                        lanes.uxy += volume_j * dvx * gwy;
-                        lanes.uyx += volume_j * dvy * gwx;
-                        lanes.uyy += volume_j * dvy * gwy;
-                        store(velocity_xx + j, load<T>(velocity_xx + j) + volume_i * dvx * gwx);
-                        store(velocity_xy + j, load<T>(velocity_xy + j) + volume_i * dvx * gwy);
-                        store(velocity_yx + j, load<T>(velocity_yx + j) + volume_i * dvy * gwx);
-                        store(velocity_yy + j, load<T>(velocity_yy + j) + volume_i * dvy * gwy);
-                      }
-                      if constexpr (kSum) {
-                        // density_impl's terms (uniform false), q as there: sqrt(r2) / h.
-                        const T ws = SumShape::value(q);
-                        lanes.summation += load<T>(mass + j) * ws;
-                        store(summation + j, load<T>(summation + j) + mi * ws);
-                      }
-                    });
+                for_each_block<false>(j0, j1, x, y, xi, yi, sx, sy, skip_r2, sink, body);
               });
           using Lanes = ShiftLanes<Vector>;
           gradient_x[i] += sum_of(vector_sums, &Lanes::gx) + scalar_sums.gx;
@@ -582,6 +772,7 @@ template <class T>
 struct GradientLanes {
   T bxx = T(0.0), bxy = T(0.0), byy = T(0.0);  // -V (r_i - r_j) (x) grad W (symmetric)
   T gx = T(0.0), gy = T(0.0);                  // V (f_j - f_i) grad W
+  auto tie() { return std::tie(bxx, bxy, byy, gx, gy); }
 };
 
 /// Antuono et al.'s (2010) gradient sums (GradientPairs), each pair once: for i < j in the
@@ -609,29 +800,30 @@ void gradient_impl(const GradientPairs& in) {
           const double xi = x[i], yi = y[i], volume_i = volumes[i], fi = field[i];
           std::array<GradientLanes<Vector>, kParts> vector_sums{};
           GradientLanes<double> scalar_sums;
+          const auto body = [&](auto j, auto part, auto dx, auto dy, auto r2)
+              __attribute__((always_inline)) {
+            using T = decltype(r2);
+            auto& lanes = part_of(part, vector_sums, scalar_sums);
+            const T r = sqrt_of(r2);
+            const T f = Shape::gradient_factor(r, r * inv_h, gradient_norm, inv_h);
+            const T gwx = f * dx, gwy = f * dy;  // (dx, dy) = r_i - r_j
+            const T volume_j = load<T>(volumes, j);
+            lanes.bxx -= volume_j * dx * gwx;
+            lanes.bxy -= volume_j * dx * gwy;
+            lanes.byy -= volume_j * dy * gwy;
+            subtract_from(moment_xx, j, volume_i * dx * gwx);
+            subtract_from(moment_xy, j, volume_i * dx * gwy);
+            subtract_from(moment_yy, j, volume_i * dy * gwy);
+            const T df = load<T>(field, j) - fi;
+            lanes.gx += volume_j * df * gwx;
+            lanes.gy += volume_j * df * gwy;
+            add_to(gradient_x, j, volume_i * df * gwx);
+            add_to(gradient_y, j, volume_i * df * gwy);
+          };
+          BlockSink sink(vector_sums);
           for_each_forward_segment(
               stencil, start, i, [&](std::uint32_t j0, std::uint32_t j1, double sx, double sy) {
-                for_each_block(
-                    j0, j1, x, y, xi, yi, sx, sy, skip_r2,
-                    [&](std::uint32_t j, auto part, auto dx, auto dy, auto r2) {
-                      using T = decltype(r2);
-                      auto& lanes = part_of(part, vector_sums, scalar_sums);
-                      const T r = sqrt_of(r2);
-                      const T f = Shape::gradient_factor(r, r * inv_h, gradient_norm, inv_h);
-                      const T gwx = f * dx, gwy = f * dy;  // (dx, dy) = r_i - r_j
-                      const T volume_j = load<T>(volumes + j);
-                      lanes.bxx -= volume_j * dx * gwx;
-                      lanes.bxy -= volume_j * dx * gwy;
-                      lanes.byy -= volume_j * dy * gwy;
-                      store(moment_xx + j, load<T>(moment_xx + j) - volume_i * dx * gwx);
-                      store(moment_xy + j, load<T>(moment_xy + j) - volume_i * dx * gwy);
-                      store(moment_yy + j, load<T>(moment_yy + j) - volume_i * dy * gwy);
-                      const T df = load<T>(field + j) - fi;
-                      lanes.gx += volume_j * df * gwx;
-                      lanes.gy += volume_j * df * gwy;
-                      store(gradient_x + j, load<T>(gradient_x + j) + volume_i * df * gwx);
-                      store(gradient_y + j, load<T>(gradient_y + j) + volume_i * df * gwy);
-                    });
+                for_each_block<false>(j0, j1, x, y, xi, yi, sx, sy, skip_r2, sink, body);
               });
           using Lanes = GradientLanes<Vector>;
           moment_xx[i] += sum_of(vector_sums, &Lanes::bxx) + scalar_sums.bxx;
