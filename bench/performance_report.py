@@ -264,7 +264,8 @@ def main():
     w("")
     isa = sorted({r.get("pair_sweeps") or "unknown" for r in rows})
     w("Machine: %s. Portable release build (`scripts/build.sh`: -O3, baseline x86-64, with the "
-      "pair sweeps' AVX2 copy picked at run time where the CPU has it; these runs used: %s)." %
+      "pair sweeps' AVX2 or AVX-512 copy picked at run time where the CPU has it; these runs used: "
+      "%s)." %
       (machine(), ", ".join(isa)))
     w("")
     for c in comments:

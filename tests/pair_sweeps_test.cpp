@@ -1,6 +1,7 @@
-// The pair sweeps' two copies (pair_sweeps.hpp), baseline x86-64 and AVX2, give the same
-// bits: the same operations in the same order on blocks of four neighbours, lanes summed
-// in a fixed order, no fused multiply-add. So a result does not depend on the CPU.
+// The pair sweeps' copies (pair_sweeps.hpp), baseline x86-64, AVX2 and AVX-512, give the
+// same bits: the same operations in the same order on blocks of four neighbours (AVX-512:
+// two a register, their sums added in block order), lanes summed in a fixed order, no fused
+// multiply-add. So a result does not depend on the CPU.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -2,7 +2,7 @@
 // viscous Taylor-Green vortex, an exact solution of the Navier-Stokes equations: in the
 // periodic unit box u = -cos(2 pi x) sin(2 pi y) e^(-8 pi^2 nu t) (v likewise), so the
 // kinetic energy decays as e^(-16 pi^2 nu t). The pair terms themselves are checked by hand
-// in oracle_test, their conservation in conservation_test, both copies' bits in
+// in oracle_test, their conservation in conservation_test, every copy's bits in
 // pair_sweeps_test.
 #include <gtest/gtest.h>
 
