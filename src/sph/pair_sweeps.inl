@@ -282,9 +282,11 @@ template <bool kPaired = true, class Sink, class Body>
       sink.pair(BlockSpan{j}, dx, dy, r2, body);
     }
     if (j == j1) return;
-    if (j1 - j > kBlock) {
-      // One whole block and the segment's last four as one call: the last four's lanes that
-      // the whole block took (the first j + kBlock - last) are outside.
+    if (j > j0 && j1 - j > kBlock) {
+      // After a pair, one whole block and the segment's last four as one call: the last
+      // four's lanes that the whole block took (the first j + kBlock - last) are outside.
+      // (In a segment of 5 to 7, as on a square lattice at h/dx 1.3, the two blocks of four
+      // below were faster: docs/performance/notes.md "AVX-512".)
       const std::uint32_t last = j1 - kBlock;
       const BlockPair at{j, last};
       const Vector8 dx = (xi - load<Vector8>(x, at)) - sx, dy = (yi - load<Vector8>(y, at)) - sy;
