@@ -173,15 +173,20 @@ struct BlockPair {
   std::uint32_t low, high;
 };
 
+// The halves by GCC's vector shuffles, not the intrinsics: _mm512_castpd256_pd512 and
+// _mm512_extractf64x4_pd start from _mm256_undefined_pd(), which GCC 12 reports as used
+// uninitialized (-Wuninitialized) in the sanitized build.
 [[gnu::always_inline]] inline Vector8 concat_of(const Vector& low, const Vector& high) {
-  return Vector8(_mm512_insertf64x4(_mm512_castpd256_pd512(static_cast<__m256d>(low)),
-                                    static_cast<__m256d>(high), 1));
+  const __m256d a = static_cast<__m256d>(low), b = static_cast<__m256d>(high);
+  return Vector8(static_cast<__m512d>(__builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7)));
 }
 [[gnu::always_inline]] inline Vector low_of(const Vector8& v) {
-  return Vector(_mm512_castpd512_pd256(static_cast<__m512d>(v)));
+  const __m512d a = static_cast<__m512d>(v);
+  return Vector(static_cast<__m256d>(__builtin_shufflevector(a, a, 0, 1, 2, 3)));
 }
 [[gnu::always_inline]] inline Vector high_of(const Vector8& v) {
-  return Vector(_mm512_extractf64x4_pd(static_cast<__m512d>(v), 1));
+  const __m512d a = static_cast<__m512d>(v);
+  return Vector(static_cast<__m256d>(__builtin_shufflevector(a, a, 4, 5, 6, 7)));
 }
 [[gnu::always_inline]] inline Vector8 sqrt_of(const Vector8& a) {
   return stdx::sqrt(a);
