@@ -17,9 +17,11 @@ namespace {
 
 using testing::kPi;
 
-/// taylor_green_viscous.toml's method at spacing 1/n: hex lattice with jitter 0.05,
-/// Wendland C2 at h/dx = 2, summation density, (S-15) at c = 10 with pb = c^2 rho0,
-/// shifting A = 3, leapfrog at cfl 0.25, nu = 0.01 (Re = 100) with the guard 0.001 h^2.
+/// The method taylor_green_viscous.toml had until 2026-12-23, at spacing 1/n: hex lattice
+/// with jitter 0.05, Wendland C2 at h/dx = 2, summation density, (S-15) at c = 10 with
+/// pb = c^2 rho0, shifting A = 3, leapfrog at cfl 0.25, nu = 0.01 (Re = 100) with the guard
+/// 0.001 h^2. (The scene now integrates its density from the exact pressure at h/dx 2.5:
+/// docs/validation/viscous_taylor_green.md; the laminar term's rate holds in both.)
 testing::State viscous_taylor_green(int n, double nu, double t_end) {
   testing::State s = testing::lattice_state(1.0, 1.0, 1.0 / n, testing::taylor_green, 0.05,
                                             Lattice::hex, 2.0, KernelKind::wendland_c2);

@@ -9,6 +9,8 @@ import math
 import sys
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import INTEGRATORS, num, read_csv  # noqa: E402
 
@@ -186,9 +188,10 @@ def main():
         w("## 1b. Viscous Taylor-Green vortex (Re = 100)\n")
         w(f"`taylor_green_viscous.toml`: the field of section 1 with the laminar viscosity of Morris, Fox & Zhu (1997), "
           f"nu = {f(nu)} (Re = U L / nu = {f(1 / nu)}), an exact Navier-Stokes solution u(t) = u(0) e^(-8 pi^2 nu t): KE "
-          f"decays at the rate 16 pi^2 nu = {f(16 * math.pi ** 2 * nu, 4)}. Method: summation density, Wendland C2 "
-          "h/dx 2, hex, particle shifting A = 3 (the default scene's until 2026-12; the scene's comments give the "
-          "measured delta+-SPH alternative), no artificial viscosity. Rate = least-squares slope of -ln KE over every "
+          f"decays at the rate 16 pi^2 nu = {f(16 * math.pi ** 2 * nu, 4)}. Method: continuity density started from "
+          "the exact pressure, Wendland C2 h/dx 2.5, hex, particle shifting A = 3, the laminar term's guard "
+          "1e-5 h^2, no artificial viscosity or density diffusion (why: the scene's comments and "
+          "docs/validation/viscous_taylor_green.md). Rate = least-squares slope of -ln KE over every "
           "step; L1 as in section 1 against the decayed exact field; energy drift = (E(t) - E(0)) / KE(0) of the total "
           "energy (dissipation counted; shifting is not conservative). Goals (issue 12): rate within 1 % at 50^2 and "
           "100^2; L1 falling at order >= 1.\n")
@@ -199,6 +202,15 @@ def main():
                  for r in tgv]))
         met = [r for r in tgv if r["status"] == "completed" and abs(num(r["rate_error"])) <= 0.01]
         w("Decay rate within 1 %: " + (", ".join(f"{r['n']}^2" for r in met) if met else "none") + ".\n")
+        done = [r for r in tgv if r["status"] == "completed" and num(r.get("l1", "nan")) > 0]
+        if len(done) >= 2:
+            # The observed order over the whole range: the least-squares slope of -ln L1 against ln n.
+            order = -float(np.polyfit([math.log(num(r["n"])) for r in done],
+                                      [math.log(num(r["l1"])) for r in done], 1)[0])
+            steps = ", ".join(f(r["order_l1"], 2) for r in done[1:])
+            w(f"L1 order over {done[0]['n']}^2 .. {done[-1]['n']}^2 (least-squares slope of -ln L1 against ln n): "
+              f"{f(order, 2)} (each doubling: {steps}): goal (>= 1) {'**met**' if order >= 1 else '**not met**'}"
+              f"{'' if all(num(r['order_l1']) >= 1 for r in done[1:]) else ' as a fit; not at every doubling'}.\n")
         pv = rows("pysph_viscous.csv")
         okp = [r for r in pv if r.get("status") == "completed"]
         if okp:
