@@ -204,7 +204,7 @@ def main():
                 ha="right", va="bottom", fontsize=7, color="grey")
     ax.set_ylim(bottom=0)
     finish(fig, ax, "ns per particle-step (lower is better)",
-           "sph-render end to end, default scene, rendering off",
+           "sph-render end to end, taylor_green_plain.toml, rendering off",
            os.path.join(figdir, "ns_per_particle_step.png"))
 
     # Chart 2: thread scaling.

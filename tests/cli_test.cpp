@@ -18,6 +18,7 @@
 #include "cli_helpers.hpp"
 #include "scene/scene.hpp"
 #include "shipped_scenes.hpp"
+#include "sph/pair_sweeps.hpp"
 
 namespace {
 
@@ -130,11 +131,11 @@ TEST(Cli, RunSummaryReportsSpeedAndPeakMemory) {
   EXPECT_GE(peak, 85.0 * particles);
   EXPECT_LE(peak, 256.0 * (1 << 20) + 384.0 * particles);
   EXPECT_NEAR(per_particle * particles, peak, 1e-6 * peak);
-  // The sweeps' instruction set.
-  const bool isa = summary.find("\"pair_sweeps\": \"avx512\"") != std::string::npos ||
-                   summary.find("\"pair_sweeps\": \"avx2\"") != std::string::npos ||
-                   summary.find("\"pair_sweeps\": \"baseline\"") != std::string::npos;
-  EXPECT_TRUE(isa) << summary;
+  // The sweeps' instruction set: the widest this build and CPU run (the test runs on the
+  // same CPU as the run it started).
+  const std::string isa =
+      std::string("\"pair_sweeps\": \"") + sph::sweeps::name(sph::sweeps::best_isa()) + "\"";
+  EXPECT_NE(summary.find(isa), std::string::npos) << isa << " in " << summary;
 }
 
 // run.json's threads is the count the run used: --threads 2 gives 2 threads to 11,600
