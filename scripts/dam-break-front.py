@@ -4,9 +4,9 @@
 Usage: scripts/dam-break-front.py [--scene NAME] [--sph-render EXE] [--run DIR] [--reuse]
                                   [--out DIR] [--set KEY=VALUE ...]
 
-Runs the scene (--scene: a shipped scene's name, default dam_break; dam_break_adami has
-the generalised walls) through sph-render (--no-render, a particle dump every --dump-every steps)
-into DIR (default: build/dam-break-run), or with --reuse reads a run already there, and
+Runs the scene (--scene: a shipped scene's name, default dam_break, its walls generalised;
+dam_break_repulsive has the (S-22) ones) through sph-render (--no-render, a particle dump
+every --dump-every steps) into DIR (default: build/dam-break-run), or with --reuse reads a run already there, and
   - takes the front as x_f = max x of the fluid particles + dx/2 (a particle stands for
     the square dx wide around it), the column width a as x_f at t = 0 (so Z(0) = 1), and
     nondimensionalises as the experiment: Z = x_f / a, T = t sqrt(2 g / a);

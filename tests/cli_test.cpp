@@ -167,11 +167,11 @@ TEST(Cli, SetOverridesAreApplied) {
 // --color-range LO,HI fixes the range, auto undoes a scene's (both are output.color_range).
 TEST(Cli, ColorRangeOption) {
   const fs::path out = fresh_dir("color_range");
-  Result r = run(scene("dam_break") + " --out " + out.string() +
+  Result r = run(scene("dam_break_repulsive") + " --out " + out.string() +
                  " --steps 1 --color-range 0.5,2.5 --no-render --no-plot --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(read(out / "run.json").find("color_range = [0.5, 2.5]"), std::string::npos);
-  r = run(scene("dam_break") + " --out " + out.string() +
+  r = run(scene("dam_break_repulsive") + " --out " + out.string() +
           " --force --steps 1 --color-range auto --no-render --no-plot --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(read(out / "run.json").find("color_range"), std::string::npos);

@@ -95,8 +95,8 @@ TEST(Playback, DefaultFollowsTEndAndCanBeSet) {
   const auto playback = [](const std::string& name, const std::vector<std::string>& set) {
     return sph::scene::load_scene(scene(name), set).output.playback;
   };
-  EXPECT_DOUBLE_EQ(playback("dam_break", {}), 10.0);    // t_end = 0.3
-  EXPECT_DOUBLE_EQ(playback("taylor_green", {}), 1.5);  // t_end = 2
+  EXPECT_DOUBLE_EQ(playback("dam_break_repulsive", {}), 10.0);  // t_end = 0.3
+  EXPECT_DOUBLE_EQ(playback("taylor_green", {}), 1.5);          // t_end = 2
   EXPECT_DOUBLE_EQ(playback("taylor_green", {"time.t_end=5"}), 1.0);
   EXPECT_DOUBLE_EQ(playback("taylor_green", {"output.playback=0.25"}), 0.25);
   EXPECT_THROW(playback("taylor_green", {"output.playback=0"}), sph::scene::SceneError);
@@ -105,7 +105,7 @@ TEST(Playback, DefaultFollowsTEndAndCanBeSet) {
   ASSERT_EQ(options.overrides.size(), 1u);
   EXPECT_EQ(options.overrides[0], "output.playback=4");
   // The resolved scene keeps it (a resumed run makes the same video).
-  const auto s = sph::scene::load_scene(scene("dam_break"), {});
+  const auto s = sph::scene::load_scene(scene("dam_break_repulsive"), {});
   EXPECT_NE(sph::scene::to_toml(s).find("playback = 10"), std::string::npos);
 }
 

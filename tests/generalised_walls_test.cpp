@@ -219,12 +219,12 @@ top_speed = 1.0
 // ---------------------------------------------------------------------------------------------
 // Physics.
 
-// The tank at rest (hydrostatic_adami.toml at dx = 5 mm, to t = 0.25 s): mean |p - rho0 g d|
+// The tank at rest (hydrostatic.toml at dx = 5 mm, to t = 0.25 s): mean |p - rho0 g d|
 // over the particles deeper than 0.2 H below 0.4 % of rho0 g H (measured 0.25 %), every speed
 // below 0.2 % of sqrt(g H) (0.09 %), d below the free surface dx/2 above the top row, and
 // the rows next to the walls stay dx/2 from them (no gap: within 0.1 dx).
 TEST(GeneralisedWalls, HydrostaticTankHoldsItsPressureWithoutAGap) {
-  SceneRun run = start(scene_path("hydrostatic_adami"), {"particles.spacing=0.005"});
+  SceneRun run = start(scene_path("hydrostatic"), {"particles.spacing=0.005"});
   run_to(*run.sim, 0.25);
   const Particles& p = run.sim->particles();
   const double dx = 0.005, H = 0.1, g = 9.81, rho0 = 1000.0;
@@ -317,7 +317,7 @@ t_end = 2.5
   std::printf("couette: max |u - U y / L| = %.4f U\n", worst);
 }
 
-// Water sloshing in the tank (hydrostatic_adami.toml at dx = 5 mm, u = 0.2 sin(pi x / W)
+// Water sloshing in the tank (hydrostatic.toml at dx = 5 mm, u = 0.2 sin(pi x / W)
 // at t = 0, to t = 0.1 s): the walls' work and the artificial viscosity's heat are counted in
 // the dissipated energy, so the total energy's largest change is the time integration's
 // error: below 1e-3 KE0 at cfl 0.25 (measured 2.5e-4) and at least 4 times smaller at cfl
@@ -325,7 +325,7 @@ t_end = 2.5
 TEST(GeneralisedWalls, EnergyBalanceIsTheIntegratorsError) {
   auto drift = [](const std::string& cfl) {
     SceneRun run =
-        start(scene_path("hydrostatic_adami"),
+        start(scene_path("hydrostatic"),
               {"particles.spacing=0.005", "initial.u=\"0.2*sin(pi*x/0.2)\"", "time.cfl=" + cfl});
     const Diagnostics d0 = run.sim->diagnostics();
     double worst = 0.0;

@@ -304,7 +304,7 @@ TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
   // dam_break: a 0.5 x 0.25 tank at dx = 0.002 (250 x 125 sites, h = 0.0026: 192 x 96
   // cells), walls every 0.001 on four sides (2 x 500 + 2 x 250), r0 = 0.002 (250 x 125);
   // leapfrog with continuity density keeps 3 values, and viscosity is on.
-  MemoryInputs dam = inputs_of("dam_break", {});
+  MemoryInputs dam = inputs_of("dam_break_repulsive", {});
   EXPECT_EQ(dam.fluid_particles, 250 * 125);
   EXPECT_EQ(dam.grid_cells, 192 * 96);
   EXPECT_EQ(dam.wall_particles, 1500);
@@ -315,7 +315,7 @@ TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
   EXPECT_FALSE(dam.diffusion_gradient);
   EXPECT_TRUE(dam.particle_frames);
   // Once laid: the column's 50 x 100 fluid particles, and the walls as counted.
-  sph::scene::Scene scene = sph::scene::load_scene(sph::testing::scene_path("dam_break"));
+  sph::scene::Scene scene = sph::scene::load_scene(sph::testing::scene_path("dam_break_repulsive"));
   sph::app::count_particles(dam, sph::scene::make_particles(scene));
   EXPECT_EQ(dam.fluid_particles, 50 * 100);
   EXPECT_EQ(dam.wall_particles, 1500);
@@ -323,7 +323,7 @@ TEST(MemoryEstimate, InputsComeFromTheSceneAndTheParticlesLaid) {
 
 // A hostile spacing gives a huge estimate, not an overflow: refused at both stages.
 TEST(MemoryEstimate, HostileSizesGiveAHugeEstimateNotAnOverflow) {
-  MemoryInputs in = inputs_of("dam_break", {});
+  MemoryInputs in = inputs_of("dam_break_repulsive", {});
   in.wall_particles = 1000000000000000;  // as walls.spacing = 1e-300 gives (the cap, 1e15)
   in.clearance_cells = std::int64_t{1} << 50;
   in.fluid_particles = std::int64_t{1} << 40;

@@ -133,7 +133,7 @@ void expect_resume_bit_identical(const std::string& name, const std::string& ext
 // Walls and gravity (the fixed wall particles share the arrays, and the dam-break scene's
 // adaptive step depends on the restored accelerations): the same bit-identity.
 TEST(Resume, BitIdenticalWithWallsAndGravity) {
-  expect_resume_bit_identical("dam_break", "", 60, "0.001");
+  expect_resume_bit_identical("dam_break_repulsive", "", 60, "0.001");
 }
 
 // Generalised walls (their particles beyond the box's edges, a sliding lid, their pressure

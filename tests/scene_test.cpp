@@ -399,19 +399,22 @@ TEST(Overrides, CreateGroupsTheFileLacks) {
 }
 
 // --color Q: another quantity than the file's drops the file's range and colour map (chosen
-// for the file's quantity) to auto; the file's own quantity keeps them (hydrostatic.toml
+// for the file's quantity) to auto; the file's own quantity keeps them (hydrostatic_repulsive.toml
 // colours pressure over [0, rho0 g H] in viridis).
 TEST(Overrides, RecolouringKeepsTheRangeOfTheFilesOwnQuantity) {
-  const Scene same = sph::scene::load_scene(scene_path("hydrostatic"), {"output.color=pressure"});
+  const Scene same =
+      sph::scene::load_scene(scene_path("hydrostatic_repulsive"), {"output.color=pressure"});
   EXPECT_TRUE(same.output.has_color_range);
   EXPECT_EQ(same.output.color_min, 0.0);
   EXPECT_EQ(same.output.color_max, 1000.0);
   EXPECT_EQ(same.output.colormap, "viridis");
-  const Scene other = sph::scene::load_scene(scene_path("hydrostatic"), {"output.color=density"});
+  const Scene other =
+      sph::scene::load_scene(scene_path("hydrostatic_repulsive"), {"output.color=density"});
   EXPECT_FALSE(other.output.has_color_range);
   EXPECT_EQ(other.output.colormap, "auto");
-  const Scene kept = sph::scene::load_scene(
-      scene_path("hydrostatic"), {"output.color=density", "output.color_range=[990, 1010]"});
+  const Scene kept =
+      sph::scene::load_scene(scene_path("hydrostatic_repulsive"),
+                             {"output.color=density", "output.color_range=[990, 1010]"});
   EXPECT_TRUE(kept.output.has_color_range);
   EXPECT_EQ(kept.output.color_min, 990.0);
 }
@@ -419,14 +422,14 @@ TEST(Overrides, RecolouringKeepsTheRangeOfTheFilesOwnQuantity) {
 // output.color_range: "auto" undoes a scene's fixed range (dam_break sets [0, 3]),
 // { centre = c } asks for an automatic range symmetric about c; both read back from to_toml.
 TEST(Overrides, ColorRangeAutoAndSymmetric) {
-  const Scene fixed = sph::scene::load_scene(scene_path("dam_break"));
+  const Scene fixed = sph::scene::load_scene(scene_path("dam_break_repulsive"));
   EXPECT_TRUE(fixed.output.has_color_range);
-  const Scene automatic = sph::scene::load_scene(scene_path("dam_break"),
+  const Scene automatic = sph::scene::load_scene(scene_path("dam_break_repulsive"),
                                                  {"output.color_range=auto", "output.units=none"});
   EXPECT_FALSE(automatic.output.has_color_range);
   EXPECT_FALSE(automatic.output.color_range_symmetric);
   const Scene centred = sph::scene::load_scene(
-      scene_path("dam_break"),
+      scene_path("dam_break_repulsive"),
       {"output.color_range={ centre = 1000 }", "output.units=SI", "output.arrows=true"});
   EXPECT_FALSE(centred.output.has_color_range);
   EXPECT_TRUE(centred.output.color_range_symmetric);
@@ -438,7 +441,7 @@ TEST(Overrides, ColorRangeAutoAndSymmetric) {
   for (const char* bad :
        {"output.color_range=fixed", "output.color_range={ middle = 1 }", "output.units=imperial"}) {
     SCOPED_TRACE(bad);
-    EXPECT_THROW(sph::scene::load_scene(scene_path("dam_break"), {bad}), SceneError);
+    EXPECT_THROW(sph::scene::load_scene(scene_path("dam_break_repulsive"), {bad}), SceneError);
   }
   // Defaults write nothing new: a scene without them (units "none" is the default; the
   // scene file says SI) reads back to the same text.
@@ -449,7 +452,7 @@ TEST(Overrides, ColorRangeAutoAndSymmetric) {
 // output.dye: evaluated at each fluid particle's starting place (walls stay 0), refused
 // where it does not compile, named by its key; absent, every dye is 0.
 TEST(MakeParticles, DyeIsTheExpressionAtTheStart) {
-  Scene scene = sph::scene::load_scene(scene_path("dam_break"), {"output.dye=y > 0.1"});
+  Scene scene = sph::scene::load_scene(scene_path("dam_break_repulsive"), {"output.dye=y > 0.1"});
   const sph::Particles p = sph::scene::make_particles(scene);
   ASSERT_EQ(p.dye.size(), p.size());
   int ones = 0;
@@ -576,7 +579,7 @@ TEST(Overrides, ShiftingValuesAreChecked) {
   const std::string shift = "shifting.coefficient=3";
   EXPECT_EQ(load_error(scene_path("lid_driven_cavity"), {shift}), "");
   EXPECT_EQ(load_error(scene_path("poiseuille"), {shift}), "");
-  const std::string tank = load_error(scene_path("hydrostatic_adami"), {shift});
+  const std::string tank = load_error(scene_path("hydrostatic"), {shift});
   EXPECT_NE(tank.find("shifting.coefficient"), std::string::npos) << tank;
   EXPECT_NE(tank.find("needs the fluid to fill the box"), std::string::npos) << tank;
   const std::string open_lid =

@@ -140,7 +140,7 @@ TEST(WallPoints, BoxChannelSegmentsAndRegion) {
 // Scene keys.
 
 TEST(WallScene, KeysOverridesAndErrors) {
-  const scene::Scene dam = scene::load_scene(scene_path("dam_break"));
+  const scene::Scene dam = scene::load_scene(scene_path("dam_break_repulsive"));
   EXPECT_FALSE(dam.sim.domain.periodic_x);
   EXPECT_FALSE(dam.sim.domain.periodic_y);
   EXPECT_EQ(dam.sim.fluid.gravity_y, -9.81);
@@ -149,14 +149,14 @@ TEST(WallScene, KeysOverridesAndErrors) {
   EXPECT_EQ(dam.sim.walls.exponent_1, 12.0);
 
   // Defaults: spacing dx / 2, cutoff dx, D = 0.05 c0^2 (docs/SCENES.md).
-  const scene::Scene tank = scene::load_scene(scene_path("hydrostatic"));
+  const scene::Scene tank = scene::load_scene(scene_path("hydrostatic_repulsive"));
   EXPECT_DOUBLE_EQ(tank.walls.spacing, 0.00125);
   EXPECT_DOUBLE_EQ(tank.sim.walls.cutoff, 0.0025);
   EXPECT_DOUBLE_EQ(tank.sim.walls.strength, 0.05 * 9.9 * 9.9);
 
   // --set reaches every new key.
   const scene::Scene changed = scene::load_scene(
-      scene_path("dam_break"),
+      scene_path("dam_break_repulsive"),
       {"walls.strength=20", "fluid.gravity=[0.0, -1.0]", "walls.sides=[\"bottom\"]",
        "walls.in_density=true", "walls.segments=[[0.2, 0.0, 0.2, 0.05]]"});
   EXPECT_EQ(changed.sim.walls.strength, 20.0);
@@ -188,17 +188,17 @@ TEST(WallScene, KeysOverridesAndErrors) {
   const fs::path periodic_gravity =
       write_scene("periodic_gravity", "[fluid]\ngravity = [1.0, 0.0]\n");
   EXPECT_EQ(error(periodic_gravity), "");
-  EXPECT_NE(error(scene_path("dam_break"), {"walls.cutoff=0.01"})
+  EXPECT_NE(error(scene_path("dam_break_repulsive"), {"walls.cutoff=0.01"})
                 .find("--set walls.cutoff=0.01: "
                       "must lie in (0, 2h]"),
             std::string::npos);
-  EXPECT_NE(error(scene_path("dam_break"), {"walls.sides=[\"front\"]"})
+  EXPECT_NE(error(scene_path("dam_break_repulsive"), {"walls.sides=[\"front\"]"})
                 .find("'front' is not one of left | right | bottom | top"),
             std::string::npos);
-  EXPECT_NE(error(scene_path("dam_break"), {"fluid.density=summation"})
+  EXPECT_NE(error(scene_path("dam_break_repulsive"), {"fluid.density=summation"})
                 .find("key 'fluid.initial_density': only the continuity density"),
             std::string::npos);
-  EXPECT_NE(error(scene_path("dam_break"), {"walls.segments=[[0.2, 0.0, 0.2, 0.3]]"})
+  EXPECT_NE(error(scene_path("dam_break_repulsive"), {"walls.segments=[[0.2, 0.0, 0.2, 0.3]]"})
                 .find("outside the box"),
             std::string::npos);
 }
@@ -232,7 +232,7 @@ Simulation lone_particle(const scene::Scene& dam, double x, double y, double vy,
 // closer than 0.6 r0 to the wall line, is turned back, and at U leaves with its incoming
 // speed within 0.5 % (the force is conservative); at 2 U within 25 %.
 TEST(Walls, HeadOnParticleIsTurnedBackWithoutCrossing) {
-  const scene::Scene dam = scene::load_scene(scene_path("dam_break"));
+  const scene::Scene dam = scene::load_scene(scene_path("dam_break_repulsive"));
   const double g = -dam.sim.fluid.gravity_y;
   const double largest_speed = 2.0 * std::sqrt(g * 0.2);
   const double r0 = dam.sim.walls.cutoff, ds = dam.walls.spacing;
@@ -265,7 +265,7 @@ TEST(Walls, HeadOnParticleIsTurnedBackWithoutCrossing) {
 // diagnostics report (a particle in a corner of the box, near two walls; central
 // differences of Diagnostics::wall_energy, 1e-5 relative), and gravity adds g.
 TEST(Walls, WallEnergyIsThePotentialOfTheWallForce) {
-  const scene::Scene dam = scene::load_scene(scene_path("dam_break"));
+  const scene::Scene dam = scene::load_scene(scene_path("dam_break_repulsive"));
   const double r0 = dam.sim.walls.cutoff;
   const double x = 0.8 * r0, y = 0.75 * r0, step = 1e-7 * r0;
   auto energy = [&](double px, double py) {
@@ -298,7 +298,7 @@ double closest_to_edge(const Simulation& sim) {
 // wall (t ~ 0.26 s): after every step each fluid particle is inside the tank and at least
 // 0.5 r0 from every wall line (measured: 0.84 r0), and the wall particles have not moved.
 TEST(Walls, DamBreakFluidNeverEntersAWall) {
-  SceneRun run = start(scene_path("dam_break"), kCoarseDamBreak);
+  SceneRun run = start(scene_path("dam_break_repulsive"), kCoarseDamBreak);
   Simulation& sim = *run.sim;
   const double r0 = run.scene.sim.walls.cutoff;
   const Particles initial = sim.particles();
@@ -344,7 +344,7 @@ TEST(Walls, LeapfrogBalancesEnergyWithWallsAndGravity) {
     std::vector<std::string> overrides =
         with(kCoarseDamBreak, {"time.t_end=0.1", std::string("time.cfl=") + cfl});
     if (in_density) overrides.push_back("walls.in_density=true");
-    SceneRun run = start(scene_path("dam_break"), overrides);
+    SceneRun run = start(scene_path("dam_break_repulsive"), overrides);
     Simulation& sim = *run.sim;
     const Diagnostics first = sim.diagnostics();
     Balance b{0.0, 0.0, 0.0, 0.0};
@@ -379,7 +379,7 @@ struct Profile {
   std::vector<int> count;
 };
 
-// The tank at rest (hydrostatic.toml) at dx = 4 mm: after t = 0.3 s (about 30 acoustic
+// The tank at rest (hydrostatic_repulsive.toml) at dx = 4 mm: after t = 0.3 s (about 30 acoustic
 // crossings H / c0), the pressure averaged over t = 0.3 .. 0.5 s, in the middle half of
 // the tank (away from the side walls' kernel-truncated columns) and in bins one row deep,
 // matches rho0 g d (d below the free surface, the top row plus dx / 2):
@@ -390,7 +390,7 @@ struct Profile {
 // Measured: 1.6 % and 8.8 % (at the scene's dx = 2.5 mm: 2.4 % and 6.2 %). Near the side
 // walls the profile is ~3 % steeper; docs/VALIDATION.md "Hydrostatic tank".
 TEST(Walls, HydrostaticPressureProfile) {
-  SceneRun run = start(scene_path("hydrostatic"), {"particles.spacing=0.004"});
+  SceneRun run = start(scene_path("hydrostatic_repulsive"), {"particles.spacing=0.004"});
   Simulation& sim = *run.sim;
   const double rho0 = run.scene.sim.fluid.rest_density, g = -run.scene.sim.fluid.gravity_y;
   const double dx = run.scene.sim.smoothing_length / run.scene.lattice.h_over_dx, depth = 0.1;
@@ -555,7 +555,7 @@ TEST(Walls, ChannelAtRestStaysAtRest) {
 // Walls keep the force pass a gather: the dam break is bitwise the same on 1 and 2 threads.
 TEST(Walls, SameBitsOnOneAndTwoThreads) {
   auto run = [](int threads) {
-    SceneRun r = start(scene_path("dam_break"), kCoarseDamBreak, threads);
+    SceneRun r = start(scene_path("dam_break_repulsive"), kCoarseDamBreak, threads);
     for (int k = 0; k < 40; ++k)
       EXPECT_EQ(r.sim->step(), StepStatus::ok);
     return r.sim->particles();

@@ -744,8 +744,8 @@ def pysph_viscous(runner, cfg, outdir, python):
 
 
 # ---------------------------------------------------------------- walls (Adami et al. 2012)
-HYDRO = SCENES / "hydrostatic.toml"
-HYDRO_ADAMI = SCENES / "hydrostatic_adami.toml"
+HYDRO = SCENES / "hydrostatic_repulsive.toml"
+HYDRO_ADAMI = SCENES / "hydrostatic.toml"
 POISEUILLE = SCENES / "poiseuille.toml"
 CAVITY = SCENES / "lid_driven_cavity.toml"
 GHIA = ROOT / "docs" / "validation" / "ghia_1982.csv"
@@ -800,8 +800,8 @@ def pressure_noise(dump, h, kind, mass):
 
 
 def walls_tank(runner, cfg, outdir):
-    """The hydrostatic tank with each wall model (hydrostatic.toml: repulsive (S-22);
-    hydrostatic_adami.toml: generalised) at tank_dx to tank_t_end: tank_metrics at the end,
+    """The hydrostatic tank with each wall model (hydrostatic_repulsive.toml: repulsive (S-22);
+    hydrostatic.toml: generalised) at tank_dx to tank_t_end: tank_metrics at the end,
     and the total energy's change over |gravity_energy(0)| (about M g H / 2)."""
     specs = []
     for name, scene in (("repulsive", HYDRO), ("generalised", HYDRO_ADAMI)):
@@ -833,15 +833,15 @@ def walls_tank(runner, cfg, outdir):
 
 
 def dam_break_noise(runner, cfg, outdir):
-    """The dam break with each wall model (dam_break.toml, dam_break_adami.toml) before the
+    """The dam break with each wall model (dam_break_repulsive.toml, dam_break.toml) before the
     surge reaches the far wall (t = dam_t, T = t sqrt(2 g / a) = 2.8 against the impact near
     3.3): the particle-level pressure noise (pressure_noise) over rho0 g H, H = 2a = 0.2 m the
     column's height."""
     t, dx = cfg["dam_t"], cfg["dam_dx"]
     base = ["output.csv_every=10", f"particles.spacing={dx!r}"]
-    specs = [("repulsive", SCENES / "dam_break.toml",  # (S-22) spacing and cutoff follow dx
+    specs = [("repulsive", SCENES / "dam_break_repulsive.toml",  # (S-22) spacing and cutoff follow dx
               dict(sets=base + [f"walls.spacing={dx / 2!r}", f"walls.cutoff={dx!r}"], t_end=t)),
-             ("generalised", SCENES / "dam_break_adami.toml", dict(sets=base, t_end=t))]
+             ("generalised", SCENES / "dam_break.toml", dict(sets=base, t_end=t))]
     runs = runner.run_many("dam_break_noise", specs)
     rows = []
     for name, _, _ in specs:

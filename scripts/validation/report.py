@@ -239,7 +239,7 @@ def main():
           "the fluid (with gravity) and whose velocity, at a no-slip wall, mirrors the fluid's about the wall's own "
           "(issue 12).\n")
     if tank:
-        w("Hydrostatic tank, each wall model (`hydrostatic.toml`: repulsive (S-22); `hydrostatic_adami.toml`: "
+        w("Hydrostatic tank, each wall model (`hydrostatic_repulsive.toml`: repulsive (S-22); `hydrostatic.toml`: "
           "generalised), instantaneous at t_end: pressure error = mean |p - rho0 g d| over the particles deeper than "
           "0.2 H, over rho0 g H (d below the free surface: the highest particle for the repulsive walls, dx/2 above it "
           "for the generalised ones, whose lattice cells are dx wide about the sites); largest = the largest "
@@ -266,7 +266,7 @@ def main():
         commands("walls_tank")
     dbn = rows("dam_break_noise.csv")
     if dbn:
-        w("Dam break before the impact (`dam_break.toml` and `dam_break_adami.toml` at t = "
+        w("Dam break before the impact (`dam_break_repulsive.toml` and `dam_break.toml` at t = "
           f"{f(dbn[0]['t'])} s, the surge not yet at the far wall): the same pressure noise over rho0 g H, H = 0.2 m "
           "the column's height; goal (issue 16) below 2 %.\n")
         w(table(["walls", "dx", "t", "pressure noise", "particles counted", "fluid particles", "status", "wall s"],
