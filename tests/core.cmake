@@ -2,7 +2,7 @@
 set(SPH_CORE_TESTS kernel_test neighbor_grid_test lattice_test eos_test forces_test
                    integrator_test conservation_test wave_test determinism_test
                    shifting_test pair_sweeps_test diffusion_test oracle_test vorticity_test
-                   viscosity_test)
+                   viscosity_test parallel_test)
 foreach(test ${SPH_CORE_TESTS})
   sph_add_test(${test} SOURCES ${test}.cpp LIBS sph_core)
 endforeach()

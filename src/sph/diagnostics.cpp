@@ -35,8 +35,7 @@ void measure(const Particles& particles, const FluidParams& fluid, Diagnostics& 
   const auto block_count = static_cast<std::int64_t>(blocks);
   // Each block summed in memory order, the blocks' sums then added in block order: the
   // same additions in the same order for any number of threads.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(thread_count(threads))
-  for (std::int64_t b = 0; b < block_count; ++b) {
+  parallel_for(block_count, thread_count(threads), 1, [&](std::int64_t b) {
     Partial s;
     const std::size_t first = static_cast<std::size_t>(b) * kBlock;
     const std::size_t last = std::min(n, first + kBlock);
@@ -59,7 +58,7 @@ void measure(const Particles& particles, const FluidParams& fluid, Diagnostics& 
       ++s.fluid_count;
     }
     partial[static_cast<std::size_t>(b)] = s;
-  }
+  });
   Partial total;
   for (const Partial& s : partial) {
     total.kinetic += s.kinetic;

@@ -21,11 +21,10 @@ template <class Body>
 void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
   const auto& start = grid.cell_start();
   const std::int64_t cells = grid.cell_count();
-#pragma omp parallel for schedule(dynamic, kCellChunk) num_threads(thread_count(threads))
-  for (std::int64_t c = 0; c < cells; ++c) {
+  parallel_for(cells, thread_count(threads), kCellChunk, [&](std::int64_t c) {
     const auto cell = static_cast<std::uint32_t>(c);
     body(cell, start[cell], start[cell + 1]);
-  }
+  });
 }
 
 /// The common mass of particles [0, n) when they all have the same (the lattice scenes'
@@ -34,9 +33,10 @@ void for_each_cell(const NeighborGrid& grid, int threads, Body&& body) {
 double uniform_mass(const double* mass, std::int64_t n, int threads) {
   if (n == 0) return 0.0;
   bool equal = true;
-#pragma omp parallel for reduction(&& : equal) schedule(dynamic, kIndexChunk) num_threads(thread_count(threads))
-  for (std::int64_t k = 1; k < n; ++k)
-    equal = equal && mass[k] == mass[0];
+  const int team = thread_count(threads);
+  ChunkQueue queue(n, kIndexChunk, team);
+#pragma omp parallel reduction(&& : equal) num_threads(team)
+  queue.run([&](std::int64_t k) { equal = equal && mass[k] == mass[0]; });
   return equal ? mass[0] : 0.0;
 }
 
@@ -121,8 +121,7 @@ double ForceEvaluator::wall_energy(const Particles& p, std::size_t fluid_count) 
   const double* wy = walls_->y.data();
   std::vector<double> energy(fluid_count, 0.0);
   const auto n = static_cast<std::int64_t>(fluid_count);
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
-  for (std::int64_t i = 0; i < n; ++i) {
+  parallel_for(n, thread_count(model_.threads), kIndexChunk, [&](std::int64_t i) {
     const double xi = p.x[i], yi = p.y[i];
     const auto cell = static_cast<std::uint32_t>(grid.cell_of(xi, yi));
     double phi = 0.0;
@@ -133,7 +132,7 @@ double ForceEvaluator::wall_energy(const Particles& p, std::size_t fluid_count) 
       }
     }
     energy[i] = p.mass[i] * phi;
-  }
+  });
   double sum = 0.0;  // serial, in memory order: deterministic
   for (const double e : energy)
     sum += e;
@@ -155,9 +154,8 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
     p_over_rho2[k] = (pressure[k] - pb) / (density[k] * density[k]);
   };
   if (model_.density_method == DensityMethod::continuity) {
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
-    for (std::int64_t k = 0; k < n; ++k)
-      set_pressure(k);
+    parallel_for(n, thread_count(model_.threads), kIndexChunk,
+                 [&](std::int64_t k) { set_pressure(k); });
     return;
   }
   // (S-11) rho_i = sum_j m_j W_ij: the self term m_i (f(0) = 1), then each pair once
@@ -171,9 +169,7 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   const double common_mass = common_mass_;
   const bool uniform = common_mass > 0.0;
   const int threads = thread_count(model_.threads);
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-  for (std::int64_t k = 0; k < n; ++k)
-    sum[k] = uniform ? 1.0 : mass[k];
+  parallel_for(n, threads, kIndexChunk, [&](std::int64_t k) { sum[k] = uniform ? 1.0 : mass[k]; });
   sweeps::density_pairs({.grid = &grid,
                          .threads = threads,
                          .smoothing_length = h,
@@ -189,11 +185,10 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   // Generalised walls always join the density (Adami et al. 2012 sum over all particles).
   const bool wall_density = walls_ && (model_.walls.in_density || model_.walls.generalised());
   if (!wall_density) {
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
-    for (std::int64_t k = 0; k < n; ++k) {
+    parallel_for(n, thread_count(model_.threads), kIndexChunk, [&](std::int64_t k) {
       density[k] = value_norm * (sum_mass * sum[k]);
       set_pressure(k);
-    }
+    });
     return;
   }
   // WallParams::in_density: the wall particles' mass joins (S-11).
@@ -247,11 +242,10 @@ void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& gr
   const double* mass = p.mass.data();
   const double* density = p.density.data();
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-  for (std::int64_t i = 0; i < count; ++i) {
+  parallel_for(count, threads, kIndexChunk, [&](std::int64_t i) {
     volume[i] = mass[i] / density[i];
     mxx_sum[i] = mxy_sum[i] = myy_sum[i] = bx_sum[i] = by_sum[i] = 0.0;  // the sweep adds
-  }
+  });
   sweeps::gradient_pairs({.grid = &grid,
                           .threads = threads,
                           .smoothing_length = model_.kernel.smoothing_length(),
@@ -267,18 +261,17 @@ void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& gr
                           .kernel = model_.kernel.kind()});
   double* gx = density_gradient_x_.data();
   double* gy = density_gradient_y_.data();
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-  for (std::int64_t i = 0; i < count; ++i) {
+  parallel_for(count, threads, kIndexChunk, [&](std::int64_t i) {
     const double mxx = mxx_sum[i], mxy = mxy_sum[i], myy = myy_sum[i];
     const double bx = bx_sum[i], by = by_sum[i];
     const double det = mxx * myy - mxy * mxy;
     if (!(det > 1e-6 * (mxx * mxx + myy * myy))) {  // near singular: no correction
       gx[i] = gy[i] = 0.0;
-      continue;
+      return;
     }
     gx[i] = (myy * bx - mxy * by) / det;
     gy[i] = (mxx * by - mxy * bx) / det;
-  }
+  });
 }
 
 double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
@@ -312,22 +305,20 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
     double* scaled = diffusion_density_.data();
     const double* density = p.density.data();
     const double two_c = 2.0 * diffusion_c;
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i) {
+    parallel_for(n, threads, kIndexChunk, [&](std::int64_t i) {
       inverse[i] = 1.0 / density[i];
       scaled[i] = two_c * density[i];
-    }
+    });
   }
   double* ax = p.ax.data();
   double* ay = p.ay.data();
   double* density_rate = p.density_rate.data();
   double* heating = heating_.data();
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-  for (std::int64_t k = 0; k < n; ++k) {
+  parallel_for(n, threads, kIndexChunk, [&](std::int64_t k) {
     ax[k] = ay[k] = 0.0;
     if (continuity) density_rate[k] = 0.0;
     if (viscosity && !diffusion) heating[k] = 0.0;  // with diffusion: written after the sweep
-  }
+  });
   sweeps::force_pairs({.grid = &grid,
                        .threads = threads,
                        .smoothing_length = model_.kernel.smoothing_length(),
@@ -374,8 +365,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
     const double* vx = p.vx.data();
     const double* vy = p.vy.data();
     const double* p_over_rho2 = pressure_over_rho2_.data();
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-    for (std::int64_t k = 0; k < n; ++k) {
+    parallel_for(n, threads, kIndexChunk, [&](std::int64_t k) {
       if (uniform) {
         ax[k] *= m;
         ay[k] *= m;
@@ -386,7 +376,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
         const double mk = uniform ? m : mass[k];
         heating[k] = -mk * (p_over_rho2[k] * density_rate[k] + (vx[k] * ax[k] + vy[k] * ay[k]));
       }
-    }
+    });
   }
   if (!viscosity && !diffusion) return 0.0;
   double rate = 0.0;  // serial, in cell order: deterministic
@@ -599,11 +589,10 @@ double ForceEvaluator::external_sweep(Particles& p, const NeighborGrid& grid) {
   }
   if (gx != 0.0 || gy != 0.0) {
     // METHOD.md "Momentum": + g.
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(model_.threads))
-    for (std::int64_t k = 0; k < n; ++k) {
+    parallel_for(n, thread_count(model_.threads), kIndexChunk, [&](std::int64_t k) {
       ax[k] += gx;
       ay[k] += gy;
-    }
+    });
     // Along a periodic axis g has no potential: its power sum_i m_i g . v_i is counted as
     // (negative) heating instead (FluidParams::gravity_x). Serial, in cell order.
     const double px = model_.domain.periodic_x ? gx : 0.0;

@@ -140,9 +140,8 @@ void NeighborGrid::build(const double* x, const double* y, std::size_t n, int th
   sorted_.resize(n);
   std::uint32_t* cell = particle_cell_.data();
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads))
-  for (std::int64_t i = 0; i < count; ++i)
-    cell[i] = static_cast<std::uint32_t>(cell_of(x[i], y[i]));
+  parallel_for(count, thread_count(threads), kIndexChunk,
+               [&](std::int64_t i) { cell[i] = static_cast<std::uint32_t>(cell_of(x[i], y[i])); });
   // The counting sort itself is serial: its order is the particles' index order.
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
   for (std::size_t i = 0; i < n; ++i)

@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "pair_sweeps.hpp"
+#include "parallel.hpp"
 #include "spline_pieces.hpp"
 
 #ifndef SPH_SWEEP_ISA
@@ -33,36 +34,55 @@ namespace {
 /// row_groups): the rows of one group on all threads at once (their forward stencils
 /// write disjoint rows), the groups one after another, and the cells of a row in order.
 /// So each particle's entries receive the same additions in the same order for any
-/// number of threads and any schedule. The rows of a group are handed out one at a time
-/// (a dynamic schedule): a thread whose core is shared with other work sweeps fewer rows
-/// instead of holding the others at the group's barrier (docs/PERFORMANCE.md, "Under load").
+/// number of threads and any schedule. The rows of a group are shared by a ChunkQueue
+/// (parallel.hpp), one row a chunk: each thread sweeps the band of rows a static schedule
+/// would give it, the band of particle indices the per-particle loops give it too (the
+/// particles are in cell order), unless another thread is done with its own first and
+/// takes rows from the far end of the band; so a thread whose core is shared with other work
+/// sweeps fewer rows instead of holding the others at the group's barrier
+/// (docs/PERFORMANCE.md, "Under load").
 /// body(cell, forward stencil of cell) is called for every cell; the stencil is computed
 /// at a row's ends and advanced by one cell elsewhere (NeighborGrid::stencil_advances).
 /// Each thread calls its own copy of `body`: a body that captures its pointers and
 /// constants by value then holds them in registers, rather than reloading them through
 /// references at every pair.
+///
+/// (A type of this file's own, so that the vector's functions GCC compiles here have
+/// internal linkage: tests/check_isa_object.sh.)
+struct RowQueue final : ChunkQueue {
+  using ChunkQueue::ChunkQueue;
+};
 template <class Body>
 void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& body) {
   const int cells_x = grid.cells_x();
-#pragma omp parallel num_threads(threads)
+  const int team = thread_count(threads);
+  const std::vector<std::vector<int>>& groups = grid.row_groups();
+  std::vector<RowQueue> queues;
+  queues.reserve(groups.size());
+  for (const std::vector<int>& rows : groups)
+    queues.emplace_back(static_cast<std::int64_t>(rows.size()), 1, team);
+#pragma omp parallel num_threads(team)
   {
     Body local = body;
-    for (const std::vector<int>& rows : grid.row_groups()) {
-      const auto count = static_cast<std::int64_t>(rows.size());
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t k = 0; k < count; ++k) {
-        const int cy = rows[static_cast<std::size_t>(k)];
-        Stencil stencil;
-        for (int cx = 0; cx < cells_x; ++cx) {
-          const auto cell = static_cast<std::uint32_t>(cy * cells_x + cx);
-          if (cx > 0 && grid.stencil_advances(cx)) {
-            stencil.advance();
-          } else {
-            stencil = grid.forward_stencil(cell);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const std::vector<int>& rows = groups[g];
+      std::int64_t begin = 0, end = 0;
+      while (queues[g].take(begin, end)) {  // not a lambda: `local` stays this thread's own
+        for (std::int64_t k = begin; k < end; ++k) {
+          const int cy = rows[static_cast<std::size_t>(k)];
+          Stencil stencil;
+          for (int cx = 0; cx < cells_x; ++cx) {
+            const auto cell = static_cast<std::uint32_t>(cy * cells_x + cx);
+            if (cx > 0 && grid.stencil_advances(cx)) {
+              stencil.advance();
+            } else {
+              stencil = grid.forward_stencil(cell);
+            }
+            local(cell, stencil);
           }
-          local(cell, stencil);
         }
       }
+#pragma omp barrier
     }
   }
 }

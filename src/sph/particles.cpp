@@ -32,9 +32,8 @@ void permute_prefix(std::vector<T>& values, const std::vector<std::uint32_t>& or
   const T* from = values.data();
   const std::uint32_t* index = order.data();
   T* to = scratch.data();
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads))
-  for (std::int64_t k = 0; k < n; ++k)
-    to[k] = from[index[k]];
+  parallel_for(n, thread_count(threads), kIndexChunk,
+               [&](std::int64_t k) { to[k] = from[index[k]]; });
   std::copy(values.begin() + n, values.end(), scratch.begin() + n);
   values.swap(scratch);
 }

@@ -57,10 +57,10 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
   // rho_i and 1 / f(dx_i / h) with dx_i = sqrt(m_i / rho0), the particle's own spacing; its
   // sums zeroed.
   double max_v2 = 0.0;
-#pragma omp parallel for reduction(max                                      \
-                                   : max_v2) schedule(dynamic, kIndexChunk) \
-    num_threads(thread_count(threads_))
-  for (std::int64_t i = 0; i < n; ++i) {
+  const int team = thread_count(threads_);
+  ChunkQueue queue(n, kIndexChunk, team);
+#pragma omp parallel reduction(max : max_v2) num_threads(team)
+  queue.run([&](std::int64_t i) {
     max_v2 = std::max(max_v2, vx[i] * vx[i] + vy[i] * vy[i]);
     volume[i] = mass[i] / density[i];
     inverse_reference[i] = with_shape(kShiftKernel, [&](auto shape) {
@@ -71,7 +71,7 @@ void ParticleShifter::apply(Particles& particles, std::size_t fluid, const Neigh
       sums.moment_xx[i] = sums.moment_xy[i] = sums.moment_yy[i] = 0.0;
       sums.velocity_xx[i] = sums.velocity_xy[i] = sums.velocity_yx[i] = sums.velocity_yy[i] = 0.0;
     }
-  }
+  });
   // Sun et al. (2017) eq. 7: CFL Ma (2h)^2 = 4 h U dt at dt = CFL h / c; A = 4 is theirs.
   const double diffusion = params_.coefficient * h * std::sqrt(max_v2) * dt;
   if (diffusion == 0.0) {  // at rest: nothing moves (and no division below)
@@ -138,10 +138,9 @@ void ParticleShifter::add_wall_sums(const Particles& particles, const NeighborGr
   with_shape(kShiftKernel, [&](auto shape) {
     using Shape = decltype(shape);
     const double gradient_norm = Shape::kSigma / (h * h * h);
-#pragma omp parallel for schedule(dynamic, kCellChunk) num_threads(thread_count(threads_))
-    for (std::int64_t c = 0; c < cells; ++c) {
+    parallel_for(cells, thread_count(threads_), kCellChunk, [&](std::int64_t c) {
       const auto cell = static_cast<std::uint32_t>(c);
-      if (walls.near[cell] == 0) continue;
+      if (walls.near[cell] == 0) return;
       const Stencil stencil = walls.grid->stencil(cell);
       for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
         const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i];
@@ -189,7 +188,7 @@ void ParticleShifter::add_wall_sums(const Particles& particles, const NeighborGr
         sums.velocity_yx[i] += uyx;
         sums.velocity_yy[i] += uyy;
       }
-    }
+    });
   });
 }
 
@@ -205,8 +204,7 @@ void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double 
   const sweeps::ShiftSums s = sum_arrays();
   const double cap = params_.max_shift * smoothing_length_;
   const bool correct = params_.correct_velocity;
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(thread_count(threads_))
-  for (std::int64_t i = 0; i < n; ++i) {
+  parallel_for(n, thread_count(threads_), kIndexChunk, [&](std::int64_t i) {
     // dr_i = -D sum_j V_j [1 + R (W_ij / W(dx_i))^n] grad_i W_ij, |dr_i| <= max_shift h.
     double sx = -diffusion * s.gradient_x[i], sy = -diffusion * s.gradient_y[i];
     // |dr| by its square root rather than std::hypot (4 % of a shift at 46k particles):
@@ -220,7 +218,7 @@ void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double 
     shift_y[i] = sy;
     x[i] += sx;
     y[i] += sy;
-    if (!correct) continue;
+    if (!correct) return;
     // grad v = U L with L = B^-1 (first-order consistent gradient); B is ~I on a regular
     // arrangement. A singular B (an isolated particle) falls back to the plain gradient.
     // B is symmetric: B_yx = B_xy (sweeps::ShiftSums).
@@ -244,7 +242,7 @@ void ParticleShifter::apply_shifts(Particles& particles, std::int64_t n, double 
     vy[i] += dvy;
     if (extra_vx != nullptr) extra_vx[i] += dvx;
     if (extra_vy != nullptr) extra_vy[i] += dvy;
-  }
+  });
 }
 
 }  // namespace sph

@@ -26,9 +26,8 @@ namespace {
 template <class Body>
 void for_each_index(std::size_t n, int threads, Body&& body) {
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(dynamic, kIndexChunk) num_threads(threads)
-  for (std::int64_t i = 0; i < count; ++i)
-    body(static_cast<std::size_t>(i));
+  parallel_for(count, threads, kIndexChunk,
+               [&](std::int64_t i) { body(static_cast<std::size_t>(i)); });
 }
 
 /// The thread count of every parallel loop of a run of `n` particles (walls included):
@@ -383,9 +382,9 @@ struct Simulation::Impl {
     const auto n = static_cast<std::int64_t>(state.particles.size());
     const double* ax = state.particles.ax.data();
     const double* ay = state.particles.ay.data();
-#pragma omp parallel for reduction(max : max_a2) schedule(dynamic, kIndexChunk) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i)
-      max_a2 = std::max(max_a2, ax[i] * ax[i] + ay[i] * ay[i]);
+    ChunkQueue queue(n, kIndexChunk, threads);
+#pragma omp parallel reduction(max : max_a2) num_threads(threads)
+    queue.run([&](std::int64_t i) { max_a2 = std::max(max_a2, ax[i] * ax[i] + ay[i] * ay[i]); });
     return std::sqrt(max_a2);
   }
 
@@ -413,9 +412,9 @@ struct Simulation::Impl {
     const double* ax = state.particles.ax.data();
     const double* ay = state.particles.ay.data();
     std::int64_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(dynamic, kIndexChunk) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i)
-      count += (ax[i] * ax[i] + ay[i] * ay[i] > limit2) ? 1 : 0;
+    ChunkQueue queue(n, kIndexChunk, threads);
+#pragma omp parallel reduction(+ : count) num_threads(threads)
+    queue.run([&](std::int64_t i) { count += (ax[i] * ax[i] + ay[i] * ay[i] > limit2) ? 1 : 0; });
     return count;
   }
 
@@ -597,9 +596,13 @@ struct Simulation::Impl {
     // first of them in memory order, so the message is the same for any number of threads.
     const auto n = static_cast<std::int64_t>(fluid);
     std::int64_t failing = 0;
-#pragma omp parallel for simd reduction(+ : failing) schedule(dynamic, kIndexChunk) num_threads(threads)
-    for (std::int64_t k = 0; k < n; ++k)
-      failing += good(static_cast<std::size_t>(k)) ? 0 : 1;
+    ChunkQueue queue(n, kIndexChunk, threads);
+#pragma omp parallel reduction(+ : failing) num_threads(threads)
+    queue.run_chunks([&](std::int64_t begin, std::int64_t end) {
+#pragma omp simd reduction(+ : failing)
+      for (std::int64_t k = begin; k < end; ++k)
+        failing += good(static_cast<std::size_t>(k)) ? 0 : 1;
+    });
     std::int64_t first = n;
     for (std::int64_t k = 0; failing > 0 && k < n; ++k) {
       if (!good(static_cast<std::size_t>(k))) {
