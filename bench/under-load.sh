@@ -41,11 +41,13 @@ run() {
     --set particles.spacing="$spacing" --steps "$steps" 2> "$work/$1.err" || {
     echo "under-load: run $1 failed:" >&2; cat "$work/$1.err" >&2; return 1; }
 }
-# rate NAME: run.json's particle-steps/s, in millions, and the threads it used.
+# rate NAME: run.json's particle-steps/s, in millions, the most threads a step ran on,
+# the count of the last steps and how often it changed (src/app/thread_governor.hpp).
 rate() {
   /usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))
-print("%.2f M particle-steps/s (%d particles, %d threads used)" %
-      (r["particle_steps_per_second"] / 1e6, r["particles"], r["threads"]))' "$work/$1/run.json"
+print("%.2f M particle-steps/s (%d particles, %d threads; %d at the end, %d changes)" %
+      (r["particle_steps_per_second"] / 1e6, r["particles"], r["threads"],
+       r["threads_at_end"], r["thread_changes"]))' "$work/$1/run.json"
 }
 # The load average before a section: other work on the machine shows in every figure.
 load() { echo "(load average before: $(cut -d' ' -f1-3 /proc/loadavg))"; }

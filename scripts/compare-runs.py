@@ -26,7 +26,8 @@ SCENES = sorted((ROOT / "assets" / "scenes").glob("*.toml"))
 # run.json fields that measure the machine or name the run's place, not its physics.
 NOT_PHYSICS = {"wall_seconds", "particle_steps_per_second", "ns_per_particle_step",
                "peak_resident_bytes", "peak_resident_bytes_per_particle", "scene_file",
-               "threads", "pair_sweeps"}
+               "threads", "adaptive_threads", "threads_at_end", "thread_changes",
+               "pair_sweeps"}
 
 
 def run(binary, scene, out, args):

@@ -24,3 +24,5 @@ if(SPH_BUILD_RENDER)
   set_tests_properties(compare_video PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                                                 ENVIRONMENT "${SPH_TEST_ENVIRONMENT}")
 endif()
+# The thread count that follows the load (src/app/thread_governor.hpp), on made-up times.
+sph_add_test(thread_governor_test SOURCES thread_governor_test.cpp LIBS sph_app)

@@ -15,8 +15,8 @@ namespace {
 
 const char* kUsageLines =
     R"(usage: sph-render SCENE.toml --out DIR [options]
-       sph-render --resume DIR [--steps N] [--t-end T] [--threads N] [--checkpoint-every T]
-                               [--no-plot] [--quiet]
+       sph-render --resume DIR [--steps N] [--t-end T] [--threads N] [--fixed-threads]
+                               [--checkpoint-every T] [--no-plot] [--quiet]
 )";
 
 const char* kDescription = R"(
@@ -93,6 +93,11 @@ void declare_options(Table& t) {
         "particles; more than the machine's cores are capped to the cores);\n"
         "results are bit-identical for any N",
         false);
+  flag(t, "--fixed-threads",
+       "run every step on all the threads; by default a run on more than\n"
+       "one tries one thread fewer now and then and keeps the faster count\n"
+       "(another process busy on a core), bit-identical either way",
+       false);
   value(t, "--dump-every", "K", "particle dump every K steps (same as --set output.dump_every=K)",
         true);
   flag(t, "--no-render", "write no frames (the CSV, dumps and run.json only)", true);
@@ -192,6 +197,8 @@ void apply(Options& o, const std::string& name, const std::string& text) {
     o.overrides.push_back("time.t_end=" + text);
   } else if (name == "--threads") {
     o.threads = static_cast<int>(parse_integer(name, text, 1, kMaxThreads));
+  } else if (name == "--fixed-threads") {
+    o.fixed_threads = true;
   } else if (name == "--dump-every") {
     o.overrides.push_back("output.dump_every=" + text);
   } else if (name == "--no-render") {

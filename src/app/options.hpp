@@ -29,6 +29,7 @@ struct Options {
   std::vector<std::string> overrides;  ///< KEY=VALUE, in command-line order
   std::optional<long long> steps;
   std::optional<int> threads;  ///< as given, 1 .. kMaxThreads (capped to the cores later)
+  bool fixed_threads = false;  ///< --fixed-threads: every step on all the threads
   bool render = true;
   bool plot = true;
   bool quiet = false;

@@ -14,6 +14,7 @@
 #include "app/locate.hpp"
 #include "app/report.hpp"
 #include "app/resources.hpp"
+#include "app/thread_governor.hpp"
 #include "io/io_error.hpp"
 #include "io/particle_dump.hpp"
 #include "sph/conservation.hpp"
@@ -327,14 +328,20 @@ bool Run::step_loop() {
   };
   bool diverged = false;
   const int drawing_threads = threads_while_drawing(sim.threads());
+  // The thread count follows the load (thread_governor.hpp), timed on the steps run while
+  // no frame is drawn: those lend a core to the frames instead.
+  ThreadGovernor governor(sim.threads(), !options_.fixed_threads);
   while (!finished() && interrupt_signal() == 0) {
-    if (frames_ && drawing_threads > 0) {
-      sim.set_active_threads(frames_->in_flight() ? drawing_threads : 0);
-    }
+    const bool drawing = frames_ && drawing_threads > 0 && frames_->in_flight();
+    const int threads =
+        drawing ? std::min(drawing_threads, governor.threads()) : governor.threads();
+    sim.set_active_threads(threads);
+    const double step_start = now_seconds();
     if (sim.step() != sph::StepStatus::ok) {
       diverged = true;
       break;
     }
+    if (!drawing) governor.record(now_seconds() - step_start);
     const bool last = finished();
     write_step_outputs(last);
     if (every > 0 && !last && sim.time() >= next_checkpoint_ * (1.0 - 1e-12)) {
@@ -344,6 +351,9 @@ bool Run::step_loop() {
     progress.update(sim, previous_wall_ + elapsed(), particle_count_);
   }
   wall_ = previous_wall_ + elapsed();
+  summary_.adaptive_threads = !options_.fixed_threads && sim.threads() > 1;
+  summary_.threads_at_end = governor.current();
+  summary_.thread_changes = governor.changes();
   progress.done();
   // Interrupted: the state to resume from, taken before the final row, dump and frame
   // (which a resumed run drops again, as the uninterrupted run has none of them).

@@ -28,6 +28,9 @@ nlohmann::ordered_json run_summary_json(const RunSummary& s) {
           ? static_cast<double>(s.peak_resident_bytes) / static_cast<double>(s.particles)
           : 0.0;
   j["threads"] = s.threads;
+  j["adaptive_threads"] = s.adaptive_threads;
+  j["threads_at_end"] = s.threads_at_end;
+  j["thread_changes"] = s.thread_changes;
   j["pair_sweeps"] = s.pair_sweeps;
   j["force_evaluations"] = s.force_evaluations;
   j["steps_with_force_violations"] = s.steps_with_force_violations;

@@ -26,7 +26,12 @@ struct RunSummary {
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
   std::int64_t peak_resident_bytes = 0;  ///< the process's peak RSS at the end of the run
-  int threads = 1;
+  int threads = 1;  ///< the most threads a step ran on (--threads, capped to the cores)
+  /// Whether the thread count followed the load (sph::app::ThreadGovernor; --fixed-threads
+  /// turns it off), the count the last steps ran on, and how often the count changed.
+  bool adaptive_threads = false;
+  int threads_at_end = 1;
+  std::int64_t thread_changes = 0;
   std::string pair_sweeps = "baseline";  ///< the pair sweeps' instruction set (sph::sweeps)
   std::int64_t force_evaluations = 0;
   std::int64_t steps_with_force_violations = 0;
