@@ -3,22 +3,30 @@
 # the tests (warnings as errors), checks formatting, and runs the whole test suite three
 # ways: the release build; the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (+ LeakSanitizer; the `sanitize` preset's build, in build-sanitize); and a minute of the
-# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 minutes on 2 cores (19 min 40 s on a fresh clone on an Intel Xeon; 22 min 18 s on an AMD EPYC, Zen 5, with a niced LAMMPS build beside it for its first ten minutes).
+# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 to 30 minutes on 2 cores (19 min
+# 40 s on a fresh clone on an Intel Xeon; 28.5 min on an AMD EPYC, Zen 5, CI's run of 2026-12-24).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
+# Each phase's start, in seconds since this script started (for the 30-minute budget).
+phase() { echo "test.sh: ${SECONDS} s: $*"; }
+phase install
 scripts/install-deps.sh
 scripts/check-format.sh
+phase release build
 scripts/build.sh -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=ON
+phase release tests
 (cd build && ctest --output-on-failure -j "$JOBS" --timeout 900)
 
 # The validation experiments in their short form (small resolutions, no PySPH; a few
 # minutes): every chart and table of docs/VALIDATION.md is regenerated, into build/.
+phase validation, short form
 BUILD_DIR=build scripts/validate.sh --quick
 
 # The benchmarks in their short form (10k and 40k particles, a few seconds): the parts'
 # Google Benchmark, the end-to-end runs and docs/PERFORMANCE.md's report, into build/.
+phase benchmarks, short form
 BUILD_DIR=build bench/performance.sh --quick
 
 # The same suite under the sanitizers (3-10x slower), less the EGL twins of the shear-layer
@@ -28,8 +36,12 @@ BUILD_DIR=build bench/performance.sh --quick
 # sweeps: under the sanitizers GCC 12 takes about 5 minutes over that one file (its AVX2
 # twin, which these tests run instead, shares its code but the two-block calls), and the
 # release run checks its bits against the baseline's on a CPU that has AVX-512.
+phase sanitized build
 BUILD_DIR=build-sanitize scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=ON \
   -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF -DSPH_AVX512=OFF
+phase sanitized tests
 (cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900 -E '^reference_egl[.]shear_layer-')
 
+phase fuzzing
 scripts/fuzz.sh "${FUZZ_SECONDS:-60}"
+phase done
