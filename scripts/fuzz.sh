@@ -18,11 +18,13 @@ BUILD_DIR=${FUZZ_BUILD_DIR:-build-fuzz}
 JOBS=${JOBS:-$(nproc)}
 mkdir -p "$BUILD_DIR"
 # Warnings are not errors here: a clang-only warning elsewhere must not stop the fuzzing.
-# No AVX-512 copy of the pair sweeps: the fuzzers read scenes and checkpoints, and that file
-# alone took about 3 of this build's 6 minutes under the sanitizers.
+# No AVX-512 or AVX2 copy of the pair sweeps: the fuzzers read scenes and checkpoints (the
+# few steps they run take the baseline copy, the same code), the AVX-512 file alone took
+# about 3 of this build's 6 minutes under the sanitizers, and with the AVX2 file the whole
+# test command took 30.2 minutes on 2026-12-24 (its budget is 30).
 CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_BUILD_FUZZ=ON \
   -DSPH_BUILD_TESTS=OFF -DSPH_BUILD_RENDER=OFF -DSPH_BUILD_BENCH=OFF -DSPH_OPENMP=OFF \
-  -DSPH_WERROR=OFF -DSPH_AVX512=OFF > "$BUILD_DIR/configure.log" 2>&1 || { cat "$BUILD_DIR/configure.log"; exit 1; }
+  -DSPH_WERROR=OFF -DSPH_AVX512=OFF -DSPH_AVX2=OFF > "$BUILD_DIR/configure.log" 2>&1 || { cat "$BUILD_DIR/configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$JOBS" --target scene_fuzz checkpoint_fuzz > "$BUILD_DIR/build.log" 2>&1 || {
   cat "$BUILD_DIR/build.log"; exit 1; }
 
