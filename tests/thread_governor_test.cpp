@@ -97,20 +97,32 @@ TEST(ThreadGovernor, SmallDifferencesChangeNothing) {
   EXPECT_EQ(g.changes(), 0);
 }
 
-// One slow step at the probe's start (its first step moves the data between caches) is
-// not counted, and one slow step in the window does not move the median.
-TEST(ThreadGovernor, OutliersDoNotDecide) {
+// A probe's first step is not counted: there the data moves to the other core's cache, and
+// it can be many times slower. Busy core (2 threads 1.1, 1 thread 1.0), the first step on a
+// new count 10: counted, it would hide that 1 thread is faster.
+TEST(ThreadGovernor, AProbesFirstStepIsNotCounted) {
   ThreadGovernor g(2, true);
-  int since_change = 0, previous = 2;
+  int previous = 2;
   drive(
-      g, 3000,
+      g, 1000,
       [&](int t) {
-        since_change = t == previous ? since_change + 1 : 0;
+        const bool first = t != previous;
         previous = t;
-        if (since_change == 0 && t == 1) return 0.1;  // a probe's first step: fast, ignored
-        return t == 2 ? 0.55 : 1.0;
+        return first ? 10.0 : (t == 2 ? 1.1 : 1.0);
       },
       2);
+  EXPECT_EQ(g.current(), 1);
+  EXPECT_EQ(g.changes(), 1);
+}
+
+// The steps at the count in use are judged by their median: one slow step in five (a frame
+// written, a page fault) on a quiet machine moves nothing. Their mean, 1.44, would lose to
+// one thread's 1.0.
+TEST(ThreadGovernor, ASlowStepInTheWindowDoesNotDecide) {
+  ThreadGovernor g(2, true);
+  int step = 0;
+  drive(
+      g, 3000, [&](int t) { return t == 1 ? 1.0 : (++step % 5 == 0 ? 5.0 : 0.55); }, 2);
   EXPECT_EQ(g.current(), 2);
   EXPECT_EQ(g.changes(), 0);
 }

@@ -351,7 +351,7 @@ bool Run::step_loop() {
     progress.update(sim, previous_wall_ + elapsed(), particle_count_);
   }
   wall_ = previous_wall_ + elapsed();
-  summary_.adaptive_threads = !options_.fixed_threads && sim.threads() > 1;
+  summary_.adaptive_threads = governor.enabled();
   summary_.threads_at_end = governor.current();
   summary_.thread_changes = governor.changes();
   progress.done();

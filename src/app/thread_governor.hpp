@@ -58,6 +58,8 @@ class ThreadGovernor {
     if (countdown_ <= 0 || usual > kRise * best_) start_probe();
   }
 
+  /// Whether the count may change (not --fixed-threads, more than one thread).
+  bool enabled() const { return enabled_; }
   /// The count in use (not a probe's).
   int current() const { return current_; }
   /// How many times the count in use changed.

@@ -30,6 +30,13 @@ namespace sph::sweeps::SPH_SWEEP_ISA {
 
 namespace {
 
+/// A row group's ChunkQueue (for_each_cell_forward): a type of this file's own, so that the
+/// std::vector functions GCC compiles for it here have internal linkage
+/// (tests/check_isa_object.sh).
+struct RowQueue final : ChunkQueue {
+  using ChunkQueue::ChunkQueue;
+};
+
 /// Runs body(cell) for every cell, row by row in the grid's row groups (NeighborGrid::
 /// row_groups): the rows of one group on all threads at once (their forward stencils
 /// write disjoint rows), the groups one after another, and the cells of a row in order.
@@ -46,12 +53,6 @@ namespace {
 /// Each thread calls its own copy of `body`: a body that captures its pointers and
 /// constants by value then holds them in registers, rather than reloading them through
 /// references at every pair.
-///
-/// (A type of this file's own, so that the vector's functions GCC compiles here have
-/// internal linkage: tests/check_isa_object.sh.)
-struct RowQueue final : ChunkQueue {
-  using ChunkQueue::ChunkQueue;
-};
 template <class Body>
 void for_each_cell_forward(const NeighborGrid& grid, int threads, const Body& body) {
   const int cells_x = grid.cells_x();
