@@ -92,7 +92,7 @@ void BM_Step(benchmark::State& state) {
   sim.step();
   for (auto _ : state) {
     sim.step();
-    benchmark::DoNotOptimize(sim.diagnostics());
+    benchmark::ClobberMemory();  // the step alone: no diagnostics (docs/PERFORMANCE.md)
   }
   report(state, sim.particles().size());
 }
@@ -114,7 +114,7 @@ void BM_ContinuityStep(benchmark::State& state, const char* form) {
   sim.step();  // the first step's full sort outside the timed loop (BM_Step)
   for (auto _ : state) {
     sim.step();
-    benchmark::DoNotOptimize(sim.diagnostics());
+    benchmark::ClobberMemory();  // the step alone: no diagnostics (docs/PERFORMANCE.md)
   }
   report(state, sim.particles().size());
 }
@@ -338,7 +338,7 @@ void BM_ShiftedStep(benchmark::State& state) {
   sim.step();  // the first step's full shuffle into cell order (BM_Step)
   for (auto _ : state) {
     sim.step();
-    benchmark::DoNotOptimize(sim.diagnostics());
+    benchmark::ClobberMemory();  // the step alone: no diagnostics (docs/PERFORMANCE.md)
   }
   report(state, sim.particles().size());
 }
