@@ -7,7 +7,7 @@
 # matched configuration; LMP=path picks the binary, default /tmp/peer-lammps/build/lmp_sph,
 # built once by the peer's build.sh, never here), and writes docs/PERFORMANCE.md with its
 # charts and CSVs (bench/performance_report.py). Without LAMMPS the document says so and
-# prints no ratio. About 15 minutes on 2 cores. Run it on a quiet machine: the figures are
+# prints no ratio. About 6 minutes on 2 cores (5.7 on the AMD EPYC of 2026-12-24, LAMMPS included). Run it on a quiet machine: the figures are
 # the fastest of --repeat runs, but a machine busy with other work still slows every run.
 #
 # Usage: bench/performance.sh [--quick] [--repeat N] [--out-dir DIR]
