@@ -430,7 +430,9 @@ TEST(PairSweeps, ShiftSweepsDensitySumIsTheDensitySweepsBits) {
 /// Antuono's gradient sums (sweeps::gradient_pairs) of the field rho of `in`, volumes m / rho:
 /// B (xx, xy, yy) and G (x, y).
 using GradientResult = std::array<std::vector<double>, 5>;
-GradientResult gradient_sums(const Inputs& in, int threads, sweeps::Isa isa, KernelKind kernel) {
+/// With `summation`, the sweep also adds its density sums there (GradientPairs::summation).
+GradientResult gradient_sums(const Inputs& in, int threads, sweeps::Isa isa, KernelKind kernel,
+                             double* summation = nullptr) {
   const Particles& p = in.s.particles;
   std::vector<double> volume(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -450,7 +452,9 @@ GradientResult gradient_sums(const Inputs& in, int threads, sweeps::Isa isa, Ker
                           .moment_yy = sums[2].data(),
                           .gradient_x = sums[3].data(),
                           .gradient_y = sums[4].data(),
-                          .kernel = kernel},
+                          .kernel = kernel,
+                          .mass = summation != nullptr ? p.mass.data() : nullptr,
+                          .summation = summation},
                          isa);
   return sums;
 }
@@ -492,6 +496,39 @@ TEST(PairSweeps, GradientSumsAreTheShiftSumsOfTheDensityOnEveryThreadCountAndIns
       EXPECT_TRUE(same_bits(one[4], shift[6]));
       EXPECT_GT(one[0][0], 0.5);  // B ~ I on a (jittered) lattice
       EXPECT_NE(one[3][0], 0.0);  // the densities vary: a gradient
+    }
+  }
+}
+
+// The density sum the gradient's sweep can take along (GradientPairs::summation, for the
+// shift's mean density change with Antuono's diffusion): the same bits as density_pairs()
+// with uniform false, for every kernel and equal or unequal masses, on 1 and 2 threads and
+// in every instruction set's copy; and the gradient's own sums are those of a sweep
+// without it.
+TEST(PairSweeps, GradientSweepsDensitySumIsTheDensitySweepsBits) {
+  using sweeps::Isa;
+  std::vector<Isa> isas = vector_copies();
+  isas.insert(isas.begin(), Isa::baseline);
+  for (const bool equal : {true, false}) {
+    const Inputs in(equal);
+    for (const KernelKind kernel :
+         {KernelKind::cubic_spline, KernelKind::wendland_c2, KernelKind::wendland_c4}) {
+      SCOPED_TRACE(::testing::Message()
+                   << "equal masses " << equal << ", kernel " << static_cast<int>(kernel));
+      // density_sums() starts each sum at 1 (a self term): the same start here.
+      const std::vector<double> expected = density_sums(in, false, 1, Isa::baseline, kernel);
+      const GradientResult plain = gradient_sums(in, 1, Isa::baseline, kernel);
+      for (const Isa isa : isas) {
+        for (const int threads : {1, 2}) {
+          std::vector<double> summation(expected.size(), 1.0);
+          const GradientResult sums = gradient_sums(in, threads, isa, kernel, summation.data());
+          EXPECT_TRUE(same_bits(summation, expected))
+              << sweeps::name(isa) << ", threads " << threads;
+          for (std::size_t k = 0; k < sums.size(); ++k)
+            EXPECT_TRUE(same_bits(sums[k], plain[k])) << sweeps::name(isa) << ", sum " << k;
+        }
+      }
+      EXPECT_GT(expected[0] - 1.0, in.s.particles.mass[0]);  // the neighbours' terms were added
     }
   }
 }

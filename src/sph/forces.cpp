@@ -224,7 +224,17 @@ void ForceEvaluator::density_sweep(Particles& p, const NeighborGrid& grid) {
   });
 }
 
-void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& grid) {
+void ForceEvaluator::prepare_density_gradient(const Particles& p, const NeighborGrid& grid,
+                                              double* summation) {
+  if (!needs_density_gradient()) {
+    throw std::logic_error("prepare_density_gradient without Antuono's density diffusion");
+  }
+  density_gradient(p, grid, summation);
+  gradient_prepared_ = true;
+}
+
+void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& grid,
+                                      double* summation) {
   // Antuono et al. (2010): <grad rho>^L_i = L_i sum_j (rho_j - rho_i) grad_i W_ij V_j with
   // L_i = [sum_j V_j (r_j - r_i) (x) grad_i W_ij]^-1 (exact for a linear field), V_j =
   // m_j / rho_j, over the fluid neighbours; zero where the matrix is near singular. Both sums
@@ -258,7 +268,9 @@ void ForceEvaluator::density_gradient(const Particles& p, const NeighborGrid& gr
                           .moment_yy = myy_sum,
                           .gradient_x = bx_sum,
                           .gradient_y = by_sum,
-                          .kernel = model_.kernel.kind()});
+                          .kernel = model_.kernel.kind(),
+                          .mass = summation != nullptr ? mass : nullptr,
+                          .summation = summation});
   double* gx = density_gradient_x_.data();
   double* gy = density_gradient_y_.data();
   parallel_for(count, threads, kIndexChunk, [&](std::int64_t i) {
@@ -289,7 +301,8 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   // Antuono's gradients only for that form: the others' G is zero, and the sweep then has a
   // copy that loads none (ForcePairs::density_gradient_x).
   const bool gradient = diffusion && model_.diffusion.form == DensityDiffusion::antuono;
-  if (gradient) density_gradient(p, grid);
+  if (gradient && !gradient_prepared_) density_gradient(p, grid);
+  gradient_prepared_ = false;
   const double common_mass = common_mass_;  // of the density sweep, like p/rho^2
   const bool uniform = common_mass > 0.0;
   const int threads = thread_count(model_.threads);

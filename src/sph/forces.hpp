@@ -119,6 +119,24 @@ class ForceEvaluator {
   /// for the repulsive walls, whose potential is counted in wall_energy().
   double external_sweep(Particles& particles, const NeighborGrid& grid);
 
+  /// Whether evaluate() computes Antuono's renormalised density gradient (continuity density
+  /// with that diffusion form), the one pair sweep before its force sweep.
+  bool needs_density_gradient() const {
+    return model_.density_method == DensityMethod::continuity && model_.diffusion.active() &&
+           model_.diffusion.form == DensityDiffusion::antuono;
+  }
+  /// That gradient now, from the particles' densities as they are, for the next evaluate()
+  /// on the same grid and positions (which then does not compute it again), with the
+  /// summation density's unnormalised pair sums added to `summation` in the same sweep
+  /// (sweeps::GradientPairs::summation: density_pairs()'s bits, uniform false, the model's
+  /// kernel). For particle shifting's mean density change (Simulation), which is added to
+  /// every density between this and evaluate(): the gradient then sees the densities before
+  /// that uniform change, whose differences it does not alter and whose volumes it scales
+  /// by about 5e-6 a step on the default vortex, a common factor of both of its sums.
+  /// Requires needs_density_gradient().
+  void prepare_density_gradient(const Particles& particles, const NeighborGrid& grid,
+                                double* summation);
+
   const ForceModel& model() const { return model_; }
   /// The OpenMP threads of the following evaluations (ForceModel::threads).
   void set_threads(int threads) { model_.threads = threads; }
@@ -135,7 +153,10 @@ class ForceEvaluator {
   std::vector<double> gradient_scratch_;
   std::vector<double> inverse_density_;    ///< 1 / rho for the diffusion's pair terms
   std::vector<double> diffusion_density_;  ///< 2 C rho for them (sweeps::ForcePairs)
-  void density_gradient(const Particles& particles, const NeighborGrid& grid);
+  /// Set by prepare_density_gradient(), taken by the next force_sweep().
+  bool gradient_prepared_ = false;
+  void density_gradient(const Particles& particles, const NeighborGrid& grid,
+                        double* summation = nullptr);
   /// Generalised walls: the pressure, density and (no-slip) velocity of every wall particle
   /// from the fluid around it (WallModel::generalised), into the wall_ arrays below.
   void extrapolate_walls(const Particles& particles, const NeighborGrid& grid);

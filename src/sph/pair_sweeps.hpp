@@ -171,6 +171,12 @@ struct GradientPairs {
   double* gradient_x;
   double* gradient_y;
   KernelKind kernel = KernelKind::cubic_spline;  ///< grad W of W = sigma/h^2 f(q)
+  /// Where non-null, also (S-11) without its normalisation, of the same kernel, as
+  /// DensityPairs with `uniform` false and these masses: summation[i] += sum_j m_j f(q_ij)
+  /// over the same pairs, the same terms in the same order, so the same bits as
+  /// density_pairs() (ShiftPairs::summation likewise).
+  const double* mass = nullptr;
+  double* summation = nullptr;
 };
 
 /// The instruction sets the sweeps are compiled for.

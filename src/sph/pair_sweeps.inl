@@ -800,14 +800,16 @@ template <class T>
 struct GradientLanes {
   T bxx = T(0.0), bxy = T(0.0), byy = T(0.0);  // -V (r_i - r_j) (x) grad W (symmetric)
   T gx = T(0.0), gy = T(0.0);                  // V (f_j - f_i) grad W
-  auto tie() { return std::tie(bxx, bxy, byy, gx, gy); }
+  T summation = T(0.0);                        // m f(q) (GradientPairs::summation)
+  auto tie() { return std::tie(bxx, bxy, byy, gx, gy, summation); }
 };
 
 /// Antuono et al.'s (2010) gradient sums (GradientPairs), each pair once: for i < j in the
 /// forward stencil, with g = grad_i W_ij = F (r_i - r_j), d = r_i - r_j, V = m / rho,
 ///   B_i -= V_j d (x) g,  B_j -= V_i d (x) g,  G_i += V_j (f_j - f_i) g,  G_j += V_i (f_j - f_i) g,
-/// each term written as shift_impl writes B and U's first row (the same bits).
-template <class Shape>
+/// each term written as shift_impl writes B and U's first row (the same bits); with kSum
+/// also GradientPairs::summation, density_impl's terms.
+template <class Shape, bool kSum>
 void gradient_impl(const GradientPairs& in) {
   const double h = in.smoothing_length;
   const double inv_h = 1.0 / h;
@@ -820,12 +822,15 @@ void gradient_impl(const GradientPairs& in) {
   double* __restrict moment_yy = in.moment_yy;
   double* __restrict gradient_x = in.gradient_x;
   double* __restrict gradient_y = in.gradient_y;
+  const double* mass = in.mass;
+  double* __restrict summation = in.summation;
   const std::uint32_t* start = in.grid->cell_start().data();
   for_each_cell_forward(
       *in.grid,
       in.threads, [=](std::uint32_t cell, const Stencil& stencil) __attribute__((always_inline)) {
         for (std::uint32_t i = start[cell]; i < start[cell + 1]; ++i) {
           const double xi = x[i], yi = y[i], volume_i = volumes[i], fi = field[i];
+          [[maybe_unused]] const double mi = kSum ? mass[i] : 0.0;
           std::array<GradientLanes<Vector>, kParts> vector_sums{};
           GradientLanes<double> scalar_sums;
           const auto body = [&](auto j, auto part, auto dx, auto dy, auto r2)
@@ -847,6 +852,12 @@ void gradient_impl(const GradientPairs& in) {
             lanes.gy += volume_j * df * gwy;
             add_to(gradient_x, j, volume_i * df * gwx);
             add_to(gradient_y, j, volume_i * df * gwy);
+            if constexpr (kSum) {
+              // density_impl's terms (uniform false), q as there: sqrt(r2) / h.
+              const T w = Shape::value(r * inv_h);
+              lanes.summation += load<T>(mass, j) * w;
+              add_to(summation, j, mi * w);
+            }
           };
           BlockSink sink(vector_sums);
           for_each_forward_segment(
@@ -859,6 +870,9 @@ void gradient_impl(const GradientPairs& in) {
           moment_yy[i] += sum_of(vector_sums, &Lanes::byy) + scalar_sums.byy;
           gradient_x[i] += sum_of(vector_sums, &Lanes::gx) + scalar_sums.gx;
           gradient_y[i] += sum_of(vector_sums, &Lanes::gy) + scalar_sums.gy;
+          if constexpr (kSum) {
+            summation[i] += sum_of(vector_sums, &Lanes::summation) + scalar_sums.summation;
+          }
         }
       });
 }
@@ -939,7 +953,10 @@ void shift_pairs(const ShiftPairs& in) {
 }
 
 void gradient_pairs(const GradientPairs& in) {
-  with_shape(in.kernel, [&](auto shape) { gradient_impl<decltype(shape)>(in); });
+  with_shape(in.kernel, [&](auto shape) {
+    with_flag(in.summation != nullptr,
+              [&](auto sum) { gradient_impl<decltype(shape), decltype(sum)::value>(in); });
+  });
 }
 
 }  // namespace sph::sweeps::SPH_SWEEP_ISA

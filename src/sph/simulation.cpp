@@ -276,7 +276,17 @@ struct Simulation::Impl {
   void evaluate() {
     wrap_positions();
     build_grid_and_sort();
-    if (shift_before) apply_shift_density();
+    if (shift_before) {
+      if (evaluator.needs_density_gradient()) {
+        // The sums after the shift come with the evaluation's gradient sweep
+        // (ForceEvaluator::prepare_density_gradient: the same bits as the density sweep's).
+        start_summation();
+        evaluator.prepare_density_gradient(state.particles, grid, sum_scratch.data());
+        apply_shift_density(volume_sums());
+      } else {
+        apply_shift_density(volume_weighted_summation());
+      }
+    }
     // Summation density is recomputed at every evaluation; continuity density only
     // updates the pressure.
     state.heating_rate = evaluator.evaluate(state.particles, grid);
@@ -317,11 +327,12 @@ struct Simulation::Impl {
     if (sums) shift_before = volume_sums();
   }
 
-  /// shift()'s mean density change, at the shifted positions on evaluate()'s new grid (on
-  /// the shift's own grid a pair its stencil does not reach, in cells a cell width >= 2h
-  /// apart, may have come within 2h - 2 max_shift h).
-  void apply_shift_density() {
-    const VolumeSums after = volume_weighted_summation();
+  /// shift()'s mean density change, from `after`, the sums at the shifted positions on
+  /// evaluate()'s new grid (on the shift's own grid a pair its stencil does not reach, in
+  /// cells a cell width >= 2h apart, may have come within 2h - 2 max_shift h), taken by
+  /// volume_weighted_summation() or, with Antuono's diffusion, by the evaluation's gradient
+  /// sweep (the same bits; the gradient then sees the densities before this change).
+  void apply_shift_density(const VolumeSums& after) {
     const double change = (after.summation - shift_before->summation) / shift_before->volume;
     shift_before.reset();
     // density0 as well where the integrator keeps one: leapfrog's rho(n+1/2), from which the
