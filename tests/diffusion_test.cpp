@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,26 +28,32 @@ struct Rates {
 
 /// d rho/dt and the heating rate of one continuity evaluation of `s` (sorted into cell
 /// order on the first call), with diffusion `form` (none: off).
-Rates evaluate(testing::State& s, DensityDiffusion form,
-               KernelKind kind = KernelKind::cubic_spline) {
+/// The continuity model of `s` with diffusion `form`.
+ForceModel continuity_model(const testing::State& s, DensityDiffusion form, KernelKind kind) {
   const double h = s.params.smoothing_length;
   FluidParams fluid = s.params.fluid;
   fluid.density = DensityMethod::continuity;
   DiffusionParams diffusion;
   diffusion.form = form;
   diffusion.delta = kDelta;
-  const ForceModel model{s.params.domain,
-                         Kernel(kind, h),
-                         EquationOfStateModel(fluid),
-                         fluid.viscosity,
-                         fluid.sound_speed,
-                         DensityMethod::continuity,
-                         1,
-                         {},
-                         fluid.gravity_x,
-                         fluid.gravity_y,
-                         diffusion,
-                         fluid.rest_density};
+  return {s.params.domain,
+          Kernel(kind, h),
+          EquationOfStateModel(fluid),
+          fluid.viscosity,
+          fluid.sound_speed,
+          DensityMethod::continuity,
+          1,
+          {},
+          fluid.gravity_x,
+          fluid.gravity_y,
+          diffusion,
+          fluid.rest_density};
+}
+
+Rates evaluate(testing::State& s, DensityDiffusion form,
+               KernelKind kind = KernelKind::cubic_spline) {
+  const double h = s.params.smoothing_length;
+  const ForceModel model = continuity_model(s, form, kind);
   NeighborGrid grid(s.params.domain, 2.0 * h);
   testing::sort_by_cell(s.particles, grid);
   Particles p = s.particles;
@@ -295,6 +303,56 @@ TEST(DensityDiffusion, SweepEqualsADirectSum) {
     EXPECT_LE(worst, 1e-10 * max_abs(d)) << to_string(kind);
     EXPECT_GT(max_abs(d), 1e-3);
   }
+}
+
+// Antuono's gradient prepared before the evaluation (ForceEvaluator::prepare_density_gradient,
+// for particle shifting's mean density change) is the one the evaluation uses, once: on the
+// same densities the evaluation's bits are those of an evaluation that computes it itself;
+// prepared from other densities it changes the rates; the evaluation after that computes
+// its own again. Its density sums are added to the given array; the other forms refuse it.
+TEST(DensityDiffusion, APreparedGradientIsUsedByTheNextEvaluationOnly) {
+  testing::State s = noisy_state(true);
+  const double h = s.params.smoothing_length;
+  const ForceModel model = continuity_model(s, DensityDiffusion::antuono, KernelKind::wendland_c2);
+  NeighborGrid grid(s.params.domain, 2.0 * h);
+  testing::sort_by_cell(s.particles, grid);
+  const auto bits = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() &&
+           std::equal(a.begin(), a.end(), b.begin(),
+                      [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; });
+  };
+  Particles alone = s.particles;
+  ForceEvaluator(model).evaluate(alone, grid);
+
+  Particles p = s.particles;
+  ForceEvaluator evaluator(model);
+  std::vector<double> summation(p.mass.begin(), p.mass.begin() + static_cast<long>(p.size()));
+  evaluator.prepare_density_gradient(p, grid, summation.data());
+  evaluator.evaluate(p, grid);
+  EXPECT_TRUE(bits(p.density_rate, alone.density_rate));
+  EXPECT_TRUE(bits(p.ax, alone.ax));
+  EXPECT_TRUE(bits(p.ay, alone.ay));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_GT(summation[i], p.mass[i]) << i;  // the neighbours' m_j f(q) were added
+
+  // From other densities: a different gradient, so other rates; then the next evaluation's
+  // own again.
+  Particles q = s.particles;
+  for (std::size_t i = 0; i < q.size(); ++i)
+    q.density[i] *= 1.0 + 0.01 * std::cos(7.7 * static_cast<double>(i));
+  evaluator.prepare_density_gradient(q, grid, summation.data());
+  Particles r = s.particles;
+  evaluator.evaluate(r, grid);
+  EXPECT_FALSE(bits(r.density_rate, alone.density_rate));
+  EXPECT_TRUE(bits(r.ax, alone.ax));  // the gradient is the diffusion's alone
+  Particles t = s.particles;
+  evaluator.evaluate(t, grid);
+  EXPECT_TRUE(bits(t.density_rate, alone.density_rate));
+
+  ForceEvaluator molteni(continuity_model(s, DensityDiffusion::molteni, KernelKind::wendland_c2));
+  EXPECT_FALSE(molteni.needs_density_gradient());
+  EXPECT_TRUE(evaluator.needs_density_gradient());
+  EXPECT_THROW(molteni.prepare_density_gradient(p, grid, summation.data()), std::logic_error);
 }
 
 // The option is refused without continuity density.
