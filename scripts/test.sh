@@ -4,7 +4,10 @@
 # ways: the release build; the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (+ LeakSanitizer; the `sanitize` preset's build, in build-sanitize); and a minute of the
 # scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 to 30 minutes on 2 cores (19 min
-# 40 s on a fresh clone on an Intel Xeon; 28.5 min on an AMD EPYC, Zen 5, CI's run of 2026-12-24).
+# 40 s on a fresh clone on an Intel Xeon; 28.7 min on a fresh clone on an AMD EPYC, Zen 5,
+# 2026-12-24: release build 281 s, its tests 106 s, validation 43 s, benchmarks 5 s, sanitized
+# build 744 s (of which its pair_sweeps_baseline.cpp alone takes about 6 minutes), its tests
+# 262 s, fuzzing 282 s).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
