@@ -35,13 +35,15 @@ BUILD_DIR=build bench/performance.sh --quick
 # The same suite under the sanitizers (3-10x slower), less the EGL twins of the shear-layer
 # reference frames: the EGL context code is the same for every scene (the Taylor-Green and
 # dam-break twins run it here), and each shear-layer frame costs about 8 s under the
-# sanitizers. The release run above runs them all. Without the AVX-512 copy of the pair
-# sweeps: under the sanitizers GCC 12 takes about 5 minutes over that one file (its AVX2
-# twin, which these tests run instead, shares its code but the two-block calls), and the
-# release run checks its bits against the baseline's on a CPU that has AVX-512.
+# sanitizers. The release run above runs them all. Without the AVX-512 and AVX2 copies of
+# the pair sweeps (as scripts/fuzz.sh): under the sanitizers GCC 12 takes about 5 and 3
+# minutes over those two files, and the baseline copy, which these tests run instead, makes
+# the same blocks of four over the same addresses (as two SSE2 halves), so the sanitizers
+# see the same loads and stores but the AVX-512 copy's two-block calls; the release run
+# checks both copies' bits against the baseline's on a CPU that has them.
 phase sanitized build
 BUILD_DIR=build-sanitize scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=ON \
-  -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF -DSPH_AVX512=OFF
+  -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF -DSPH_AVX512=OFF -DSPH_AVX2=OFF
 phase sanitized tests
 (cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900 -E '^reference_egl[.]shear_layer-')
 
