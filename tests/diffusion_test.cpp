@@ -26,8 +26,6 @@ struct Rates {
   double heating = 0.0;
 };
 
-/// d rho/dt and the heating rate of one continuity evaluation of `s` (sorted into cell
-/// order on the first call), with diffusion `form` (none: off).
 /// The continuity model of `s` with diffusion `form`.
 ForceModel continuity_model(const testing::State& s, DensityDiffusion form, KernelKind kind) {
   const double h = s.params.smoothing_length;
@@ -50,6 +48,8 @@ ForceModel continuity_model(const testing::State& s, DensityDiffusion form, Kern
           fluid.rest_density};
 }
 
+/// d rho/dt and the heating rate of one continuity evaluation of `s` (sorted into cell
+/// order on the first call), with diffusion `form` (none: off).
 Rates evaluate(testing::State& s, DensityDiffusion form,
                KernelKind kind = KernelKind::cubic_spline) {
   const double h = s.params.smoothing_length;

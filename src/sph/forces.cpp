@@ -300,7 +300,7 @@ double ForceEvaluator::force_sweep(Particles& p, const NeighborGrid& grid) {
   const std::array<double, 2> hydrostatic = hydrostatic_gradient(model_);
   // Antuono's gradients only for that form: the others' G is zero, and the sweep then has a
   // copy that loads none (ForcePairs::density_gradient_x).
-  const bool gradient = diffusion && model_.diffusion.form == DensityDiffusion::antuono;
+  const bool gradient = needs_density_gradient();
   if (gradient && !gradient_prepared_) density_gradient(p, grid);
   gradient_prepared_ = false;
   const double common_mass = common_mass_;  // of the density sweep, like p/rho^2
