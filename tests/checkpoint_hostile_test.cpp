@@ -287,7 +287,8 @@ TEST(HostileCheckpoint, ForeignCheckpointIsRefused) {
 }
 
 // The temporaries of atomic writes an interruption (SIGKILL) left are removed on resume,
-// only those names, only inside the run's folder and its output folders.
+// only those names (temporaries of the run's own files: a user's notes.tmp stays), only
+// inside the run's folder and its output folders.
 TEST(HostileCheckpoint, DiscardRemovesLeftTemporariesOnly) {
   const fs::path dir = run_folder("temporaries");
   const fs::path outside = dir.parent_path() / "outside.png.tmp-1-0";
@@ -299,7 +300,8 @@ TEST(HostileCheckpoint, DiscardRemovesLeftTemporariesOnly) {
                                            "run.json.tmp",
                                            "checkpoint.bin.tmp",
                                            ".run.json.tmp-17-2",
-                                           "vtk/.particles.pvd.tmp-1-1"};
+                                           ".particles.pvd.tmp-1-1",
+                                           ".partial-Ab12Cd34.mp4"};
   const std::vector<std::string> kept = {"frames/frame_000001.png",
                                          "notes.tmpl",
                                          "data.tmp-",
@@ -307,7 +309,10 @@ TEST(HostileCheckpoint, DiscardRemovesLeftTemporariesOnly) {
                                          "template.tmpfile",
                                          "diagnostics.csv",
                                          "particles/particles_000000.csv",
-                                         "frames/.hidden"};
+                                         "frames/.hidden",
+                                         "notes.tmp",
+                                         "vtk/.notes.txt.tmp-1-1",
+                                         "frames/sketch.png.tmp"};
   for (const char* folder : {"frames", "particles", "vtk", "keep.tmp"})
     fs::create_directories(dir / folder);
   for (const auto& name : doomed)

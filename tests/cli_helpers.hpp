@@ -87,17 +87,30 @@ class CliProcess {
 
   pid_t pid() const { return pid_; }
   void signal_it(int signal_number) const { kill(pid_, signal_number); }
+  /// Without waiting: -2 while it runs, else its exit status (-1 if killed by a signal).
+  int poll() {
+    if (waited_) return status_;
+    int status = 0;
+    const pid_t got = waitpid(pid_, &status, WNOHANG);
+    if (got == 0 || got < 0) return -2;
+    waited_ = true;
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return status_;
+  }
   /// Waits for the exit; returns the exit status (-1 if killed by a signal).
   int wait() {
+    if (waited_) return status_;
     int status = 0;
     while (waitpid(pid_, &status, 0) < 0) {
     }
     waited_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return status_;
   }
 
  private:
   pid_t pid_ = -1;
+  int status_ = -1;
   bool waited_ = false;
 };
 

@@ -228,22 +228,60 @@ TEST(Hostile, MissingFfmpegIsFoundBeforeTheRun) {
 }
 
 // SIGINT or SIGTERM while the video is encoded: the encoder is stopped, sph-render exits
-// 130 / 143, run.json says "interrupted", and neither the video nor its temporary is left.
-TEST(Hostile, SignalDuringVideoEncodingLeavesNoVideo) {
-  const ScopedEnv path("PATH", fake_ffmpeg_dir().string() + ":" + std::getenv("PATH"));
-  const ScopedEnv mode("FAKE_FFMPEG", "hang");
+// 130 / 143, run.json says "interrupted", neither the video nor its temporary is left, and
+// the checkpoint is written (as in every phase of an interrupted run): --resume then makes
+// the video, with the real FFmpeg.
+TEST(Hostile, SignalDuringVideoEncodingLeavesNoVideoButACheckpoint) {
+  const std::string real_path = std::getenv("PATH");
   for (const int signal_number : {SIGINT, SIGTERM}) {
     const fs::path out = fresh_dir("video_signal_" + std::to_string(signal_number));
-    CliProcess process(video_run(out), out.string() + ".log");
-    ASSERT_TRUE(
-        sph::testing::wait_for([&] { return fs::exists(out) && has_partial_file(out); }, 120.0))
-        << read_file(out.string() + ".log");
-    process.signal_it(signal_number);
-    EXPECT_EQ(process.wait(), 128 + signal_number) << read_file(out.string() + ".log");
+    {
+      const ScopedEnv path("PATH", fake_ffmpeg_dir().string() + ":" + real_path);
+      const ScopedEnv mode("FAKE_FFMPEG", "hang");
+      CliProcess process(video_run(out), out.string() + ".log");
+      ASSERT_TRUE(
+          sph::testing::wait_for([&] { return fs::exists(out) && has_partial_file(out); }, 120.0))
+          << read_file(out.string() + ".log");
+      process.signal_it(signal_number);
+      EXPECT_EQ(process.wait(), 128 + signal_number) << read_file(out.string() + ".log");
+    }
     const std::string summary = read_file(out / "run.json");
     EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("while encoding the video"), std::string::npos) << summary;
     EXPECT_FALSE(fs::exists(out / "clip.mp4"));
     EXPECT_FALSE(has_partial_file(out));
+    EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
+    const auto resumed = run_cli("--resume " + out.string() + " --no-plot --quiet");
+    EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+    EXPECT_GT(fs::exists(out / "clip.mp4") ? fs::file_size(out / "clip.mp4") : 0u, 0u);
+    EXPECT_NE(read_file(out / "run.json").find("\"status\": \"completed\""), std::string::npos);
+  }
+}
+
+// Folder names that FFmpeg or a script would misread: "-h" (an option), "a%b" (an image
+// pattern), "run:1" (a protocol), and one with a newline, given relative to the current
+// folder: each run makes its video (and "-h", which the chart's script took for its help,
+// its chart), and says "completed".
+TEST(Hostile, FolderNamesAreNeverReadAsOptionsPatternsOrProtocols) {
+  const fs::path base = fresh_dir("odd_names");
+  fs::create_directories(base);
+  for (const std::string name : {"-h", "a%b", "run:1", "new\nline"}) {
+    std::vector<std::string> args = video_run(base / name);
+    args.erase(args.begin() + 2);
+    args[1] = "--out=" + name;  // relative to the current folder
+    if (name == "-h") std::erase(args, std::string("--no-plot"));
+    std::string command = "cd '" + base.string() + "' && '" + SPH_RENDER_EXE + "'";
+    for (const std::string& a : args)
+      command += " '" + a + "'";
+    const auto r = sph::testing::run_shell(command);
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
+    const fs::path out = base / name;
+    EXPECT_TRUE(fs::exists(out / "clip.mp4") && fs::file_size(out / "clip.mp4") > 0) << name;
+    if (name == "-h") {
+      EXPECT_TRUE(fs::exists(out / "diagnostics.png")) << name;
+    }
+    EXPECT_NE(read_file(out / "run.json").find("\"status\": \"completed\""), std::string::npos)
+        << name;
   }
 }
 

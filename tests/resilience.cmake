@@ -4,7 +4,8 @@ sph_add_test(simulation_state_test SOURCES simulation_state_test.cpp LIBS sph_co
 sph_add_test(checkpoint_test SOURCES checkpoint_test.cpp LIBS sph_io)
 sph_add_test(checkpoint_hostile_test SOURCES checkpoint_hostile_test.cpp LIBS sph_io)
 sph_add_test(run_summary_test SOURCES run_summary_test.cpp LIBS sph_io)
-foreach(test resume_test interrupt_test resources_test vtk_test hostile_input_test)
+foreach(test resume_test interrupt_test resources_test vtk_test hostile_input_test
+             run_folder_test)
   sph_add_test(${test} SOURCES ${test}.cpp LIBS sph_io)
   add_dependencies(${test} sph-render)
   target_compile_definitions(${test} PRIVATE SPH_RENDER_EXE="$<TARGET_FILE:sph-render>")

@@ -10,6 +10,7 @@
 
 #include "app/options.hpp"
 #include "io/io_error.hpp"
+#include "io/run_folder.hpp"
 #include "render/color_range.hpp"
 #include "render/colormap.hpp"
 
@@ -94,7 +95,7 @@ FrameOutput::FrameOutput(const sph::scene::Scene& scene, const fs::path& dir,
   schedule_ = std::make_unique<sph::render::FrameSchedule>(scene.output.fps);
   writer_ = std::make_unique<sph::render::FrameWriter>();
   start(settings_);
-  fs::create_directories(dir_);
+  sph::io::make_run_subfolder(dir_);  // never through a link planted in the folder
 }
 
 FrameOutput::~FrameOutput() {

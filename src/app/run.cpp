@@ -16,7 +16,9 @@
 #include "app/resources.hpp"
 #include "app/thread_governor.hpp"
 #include "io/io_error.hpp"
+#include "io/output_dir.hpp"
 #include "io/particle_dump.hpp"
+#include "io/run_folder.hpp"
 #include "sph/conservation.hpp"
 #include "sph/eos.hpp"
 #include "sph/pair_sweeps.hpp"
@@ -86,6 +88,34 @@ sph::scene::Scene resumed_scene(const sph::io::Checkpoint& checkpoint, const Opt
   return scene;
 }
 
+/// The longest checkpoint a resume may read [bytes]: its bytes and the arrays decoded from
+/// them (about as many again) must fit in the memory left, less the program's own base.
+std::uint64_t checkpoint_read_limit() {
+  const std::optional<sph::app::AvailableMemory> available = sph::app::available_memory();
+  if (!available) return sph::io::kMaxCheckpointBytes;
+  const std::int64_t base = sph::app::estimate_memory({}).base;
+  return static_cast<std::uint64_t>(std::max<std::int64_t>(available->bytes - base, 0) / 2);
+}
+
+/// Refuses, before the resumed run allocates its arrays, frames and files, a checkpoint
+/// whose run needs more memory than the machine has now: the check of a fresh run, on the
+/// checkpoint's particles.
+void check_resumed_memory(const sph::scene::Scene& scene, const sph::Particles& particles,
+                          const sph::io::RunSettings& settings, const fs::path& origin) {
+  sph::app::MemoryInputs inputs;
+  try {
+    inputs = sph::app::memory_inputs(scene, sph::lattice_layout(scene.sim.domain, scene.lattice));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(origin.string() + ": " + e.what());
+  }
+  inputs.render = settings.render;
+  inputs.vtk = settings.vtk_every > 0;
+  inputs.checkpoint = true;
+  sph::app::count_particles(inputs, particles);
+  const std::string refusal = sph::app::memory_refusal(inputs, sph::app::available_memory());
+  if (!refusal.empty()) throw UsageError(origin.string() + ": " + refusal);
+}
+
 /// --threads, at most one per core: the results are bit-identical for any count, and more
 /// threads than cores only wait on each other.
 int capped_threads(int requested) {
@@ -112,8 +142,13 @@ double now_seconds() {
 
 Run::Run(const Options& options) : options_(options) {
   // A resumed run starts from its checkpoint, read whole and checked before the run's
-  // folder is touched.
-  if (options_.resume) checkpoint_ = sph::io::read_run_checkpoint(options_.out);
+  // folder is touched: the folder first (nothing planted under a name the run reads or
+  // writes: a link, FIFO, device or hard link), then the checkpoint, refused before it is
+  // read if it is longer than the memory left could decode.
+  if (options_.resume) {
+    sph::io::check_run_folder(options_.out);
+    checkpoint_ = sph::io::read_run_checkpoint(options_.out, checkpoint_read_limit());
+  }
   load_scene();
   check_outputs();
 }
@@ -132,6 +167,8 @@ void Run::load_scene() {
   if (options_.threads) scene_.sim.threads = capped_threads(*options_.threads);
   try {
     if (checkpoint_) {
+      check_resumed_memory(scene_, checkpoint_->state.particles, checkpoint_->settings,
+                           options_.out / "checkpoint.bin");
       sim_ = std::make_unique<sph::Simulation>(scene_.sim, std::move(checkpoint_->state));
     } else {
       sph::Particles particles = sph::scene::make_particles(scene_);
@@ -178,6 +215,8 @@ void Run::check_outputs() const {
   if (!scene_.output.video) return;
   const std::string problem = sph::io::output_name_problem(scene_.output.video_name);
   if (!problem.empty()) throw UsageError(where + "output.video_name: " + problem);
+  // The video's name in a resumed run's folder: replaced, so never a link or special file.
+  if (checkpoint_) sph::io::check_plain_file(options_.out / scene_.output.video_name);
   if (!find_on_path("ffmpeg")) {
     throw UsageError(where +
                      "output.video: ffmpeg not found on PATH (install it, or drop --video)");
@@ -216,7 +255,10 @@ void Run::open_outputs() {
     // A video of the run as it was would no longer match: only the one this run makes.
     if (scene_.output.video) sph::io::remove_output_file(options_.out, scene_.output.video_name);
   } else {
-    lock_ = sph::io::prepare_output_dir(options_.out, options_.force);
+    // --force replaces the files a run writes, the video by this run's name only.
+    std::vector<std::string> video;
+    if (scene_.output.video) video.push_back(scene_.output.video_name);
+    lock_ = sph::io::prepare_output_dir(options_.out, options_.force, video);
     csv_.emplace(options_.out / "diagnostics.csv");
   }
   fill_summary_header();
@@ -303,6 +345,10 @@ void Run::save_checkpoint(double wall_seconds) {
   sph::io::write_checkpoint(options_.out / "checkpoint.bin", c);
 }
 
+fs::path Run::absolute_out() const {
+  return fs::absolute(options_.out).lexically_normal();
+}
+
 double Run::elapsed() const {
   return now_seconds() - start_;
 }
@@ -357,7 +403,10 @@ bool Run::step_loop() {
   progress.done();
   // Interrupted: the state to resume from, taken before the final row, dump and frame
   // (which a resumed run drops again, as the uninterrupted run has none of them).
-  if (!diverged && interrupt_signal() != 0) save_checkpoint(wall_);
+  if (!diverged && interrupt_signal() != 0) {
+    save_checkpoint(wall_);
+    interrupted_checkpoint_ = true;
+  }
   return diverged;
 }
 
@@ -457,7 +506,8 @@ void Run::fill_summary_totals() {
 int Run::run_helpers(int exit_code) {
   if (options_.plot) {
     if (const auto script = find_script("plot-diagnostics")) {
-      if (run_helper(*script, {options_.out.string()}, options_.quiet).status != 0) {
+      // An absolute path after "--": no folder name is read as an option.
+      if (run_helper(*script, {"--", absolute_out().string()}, options_.quiet).status != 0) {
         std::fprintf(stderr,
                      "sph-render: warning: scripts/plot-diagnostics failed; "
                      "diagnostics.png not written\n");
@@ -467,6 +517,12 @@ int Run::run_helpers(int exit_code) {
     }
   }
   if (summary_.status == "running") exit_code = encode_video();
+  // Interrupted after the step loop (while the final outputs, the chart or the video were
+  // made): the checkpoint of the final state, so --resume makes what is missing.
+  if (summary_.status == "interrupted" && !interrupted_checkpoint_) {
+    save_checkpoint(wall_);
+    interrupted_checkpoint_ = true;
+  }
   return exit_code;
 }
 
@@ -480,9 +536,11 @@ int Run::encode_video() {
     if (!script) throw sph::io::IoError(options_.out, "scripts/make-video.sh not found");
     char playback[32];
     std::snprintf(playback, sizeof playback, "%.17g", scene_.output.playback);
+    // Absolute paths after "--": no folder name is read as an option (make-video.sh hands
+    // FFmpeg only names relative to the folder, so none is read as a pattern or protocol).
     result = run_helper(*script,
-                        {options_.out.string(), (options_.out / scene_.output.video_name).string(),
-                         "--playback", playback},
+                        {"--playback", playback, "--", absolute_out().string(),
+                         (absolute_out() / scene_.output.video_name).string()},
                         options_.quiet);
   }
   const int signal_number = before != 0 ? before : result.signal;

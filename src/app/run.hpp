@@ -55,6 +55,8 @@ class Run {
   int run_helpers(int exit_code);
   int encode_video();
   double elapsed() const;
+  /// The output folder as an absolute path (what the helper scripts are given).
+  std::filesystem::path absolute_out() const;
 
   Options options_;
   std::optional<sph::io::Checkpoint> checkpoint_;
@@ -79,6 +81,9 @@ class Run {
   double next_checkpoint_ = 0.0;  ///< simulated time of the next checkpoint
   double start_ = 0.0;            ///< steady clock at the start of the loop [s]
   double wall_ = 0.0;             ///< wall time spent stepping, resumed runs included [s]
+  /// An interrupted run's checkpoint is written (by the step loop, or after the final
+  /// outputs, the chart or the video when the signal came while those were made).
+  bool interrupted_checkpoint_ = false;
 };
 
 }  // namespace sph::app

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/io_error.hpp"
+#include "io/run_folder.hpp"
 #include "sph/neighbor_grid.hpp"
 
 namespace sph::io {
@@ -409,38 +410,13 @@ void write_checkpoint(const fs::path& path, const Checkpoint& checkpoint) {
   write_file_atomically(path, encode_checkpoint(checkpoint), /*durable=*/true);
 }
 
-Checkpoint read_checkpoint(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw InputError(path, std::string("cannot read checkpoint: ") + std::strerror(errno));
-  std::string bytes;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) {
-      const int error = errno;
-      ::close(fd);
-      throw InputError(path, std::string("cannot read checkpoint: ") + std::strerror(error));
-    }
-    if (got == 0) break;
-    bytes.append(buffer, static_cast<std::size_t>(got));
-  }
-  ::close(fd);
-  return decode_checkpoint(bytes, path);
+Checkpoint read_checkpoint(const fs::path& path, std::uint64_t max_bytes) {
+  // A plain file only (a FIFO would block the read, a link to /dev/zero never end it), its
+  // length checked before a byte is read.
+  return decode_checkpoint(read_plain_file(path, max_bytes, "checkpoint"), path);
 }
 
 namespace {
-
-/// The whole of a small file, or nullopt where it cannot be read.
-std::optional<std::string> slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return text.str();
-}
 
 /// The resolved scene's text (scene::to_toml, one key a line) without its `t_end = ` line.
 std::string without_end_time(std::string_view toml) {
@@ -460,15 +436,20 @@ std::string without_end_time(std::string_view toml) {
 
 }  // namespace
 
-Checkpoint read_run_checkpoint(const fs::path& dir) {
+Checkpoint read_run_checkpoint(const fs::path& dir, std::uint64_t max_bytes) {
   const fs::path path = dir / "checkpoint.bin";
-  Checkpoint checkpoint = read_checkpoint(path);
+  Checkpoint checkpoint = read_checkpoint(path, max_bytes);
   const fs::path summary_path = dir / "run.json";
   const auto refuse = [&](const std::string& what) {
     throw InputError(path, "not this run's checkpoint: " + what);
   };
-  const std::optional<std::string> text = slurp(summary_path);
-  if (!text) refuse("cannot read " + summary_path.string());
+  // run.json holds the resolved scene, as the checkpoint does: no longer than it may be.
+  std::optional<std::string> text;
+  try {
+    text = read_plain_file(summary_path, max_bytes);
+  } catch (const InputError& e) {
+    refuse(std::string("cannot read ") + e.what());
+  }
   const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
   if (!summary.is_object() || !summary.contains("scene") || !summary["scene"].is_string() ||
       !summary.contains("scene_toml") || !summary["scene_toml"].is_string()) {
@@ -512,7 +493,7 @@ std::int64_t numbered(const std::string& name, std::string_view prefix, std::str
 template <class Predicate>
 void remove_where(const fs::path& folder, Predicate doomed) {
   std::error_code error;
-  if (!fs::is_directory(folder, error)) return;
+  if (!fs::is_directory(fs::symlink_status(folder, error))) return;  // never through a link
   std::vector<fs::path> found;
   for (const auto& entry : fs::directory_iterator(folder, error)) {
     if (doomed(entry)) found.push_back(entry.path());
@@ -533,20 +514,21 @@ void remove_numbered(const fs::path& folder, std::string_view prefix, std::strin
   });
 }
 
-/// A temporary of an atomic write: NAME.tmp (AtomicFile), or NAME.tmp-SUFFIX and
-/// .NAME.tmp-SUFFIX (the PNG writer's, and any that name their temporaries alike).
-bool is_temporary(const std::string& name) {
-  const std::size_t tmp = name.rfind(".tmp");
-  if (tmp == std::string::npos || tmp == 0 || (name[0] == '.' && tmp == 1)) return false;
-  const std::string_view rest = std::string_view(name).substr(tmp + 4);
-  return rest.empty() || (rest.size() > 1 && rest[0] == '-');
-}
-
-void remove_temporaries(const fs::path& folder) {
-  remove_where(folder, [](const fs::directory_entry& entry) {
+/// Removes the temporaries an interruption left: the run's own (run_folder.hpp), never a
+/// user's notes.tmp.
+void remove_temporaries(const fs::path& dir) {
+  remove_where(dir, [](const fs::directory_entry& entry) {
     std::error_code error;
-    return entry.is_regular_file(error) && is_temporary(entry.path().filename().string());
+    return entry.is_regular_file(error) && is_run_temporary(entry.path().filename().string());
   });
+  for (const RunSubfolder& folder : kRunSubfolders) {
+    remove_where(dir / folder.name, [&](const fs::directory_entry& entry) {
+      std::error_code error;
+      const std::string name = entry.path().filename().string();
+      return entry.is_regular_file(error) && !is_numbered_name(name, folder) &&
+             is_run_file(name, folder);
+    });
+  }
 }
 
 }  // namespace
@@ -566,8 +548,7 @@ void discard_outputs_after(const fs::path& dir, std::int64_t step, const OutputP
   });
   remove_numbered(dir / "frames", "frame_", ".png",
                   [&](std::int64_t k) { return k >= outputs.frames; });
-  for (const char* folder : {"", "frames", "particles", "vtk"})
-    remove_temporaries(dir / folder);
+  remove_temporaries(dir);
 }
 
 }  // namespace sph::io

@@ -80,14 +80,22 @@ Checkpoint decode_checkpoint(std::string_view bytes, const std::filesystem::path
 /// Writes atomically and durably (temporary name, fsync, rename, fsync of the folder).
 /// Throws IoError.
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
-/// Reads and decodes. Throws InputError (missing, truncated, corrupt, other version).
-Checkpoint read_checkpoint(const std::filesystem::path& path);
+/// The largest checkpoint file read_checkpoint reads unless told a smaller bound [bytes].
+inline constexpr std::uint64_t kMaxCheckpointBytes = std::uint64_t{1} << 40;
+
+/// Reads and decodes. Throws InputError (missing, truncated, corrupt, other version; not a
+/// plain file: a link, FIFO, device or hard link; longer than `max_bytes`, refused before
+/// it is read).
+Checkpoint read_checkpoint(const std::filesystem::path& path,
+                           std::uint64_t max_bytes = kMaxCheckpointBytes);
 
 /// The checkpoint of the run in `dir`: reads DIR/checkpoint.bin (read_checkpoint) and refuses
 /// it with InputError unless DIR/run.json names the same scene (key "scene") and the same
 /// resolved scene (key "scene_toml", compared exactly, and its hash with the checkpoint's):
-/// a checkpoint copied in from another run is not resumed. Changes nothing.
-Checkpoint read_run_checkpoint(const std::filesystem::path& dir);
+/// a checkpoint copied in from another run is not resumed. Both must be plain files (see
+/// run_folder.hpp), the checkpoint at most `max_bytes` long. Changes nothing.
+Checkpoint read_run_checkpoint(const std::filesystem::path& dir,
+                               std::uint64_t max_bytes = kMaxCheckpointBytes);
 
 /// FNV-1a, 64 bits.
 std::uint64_t fnv1a64(std::string_view bytes);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "io_error.hpp"
+#include "run_folder.hpp"
 
 namespace sph::io {
 
@@ -25,17 +26,17 @@ std::string errno_text(const char* what) {
 }  // namespace
 
 DiagnosticsCsv::DiagnosticsCsv(const std::filesystem::path& path) : path_(path) {
-  // O_EXCL: never overwrite an existing file.
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(path, errno_text("cannot create file"));
+  // O_EXCL: never overwrite an existing file, never write through a link.
+  fd_ = create_new_file(path);
   append(std::string(kHeader) + "," + kTrailingColumns + "\n");
 }
 
 DiagnosticsCsv::DiagnosticsCsv(const std::filesystem::path& path, std::int64_t keep_rows,
                                std::int64_t last_step)
     : path_(path) {
-  fd_ = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
-  if (fd_ < 0) throw InputError(path, errno_text("cannot open the run's CSV to continue it"));
+  // Written in place: a plain file of this run's only (not a link, FIFO or a hard link
+  // that shares its bytes with a file elsewhere).
+  fd_ = open_plain_file(path, O_RDWR, "the run's CSV to continue it");
   // Read it whole: the header and `keep_rows` complete rows must be there.
   std::string text;
   char buffer[1 << 16];

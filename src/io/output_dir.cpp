@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,19 +10,20 @@
 #include <fstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "io_error.hpp"
+#include "run_folder.hpp"
 
 namespace sph::io {
 
 namespace fs = std::filesystem;
 
 AtomicFile::AtomicFile(const fs::path& path, bool durable)
-    : path_(path), temporary_(path.string() + ".tmp"), durable_(durable) {
-  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    throw IoError(temporary_, std::string("cannot create file: ") + std::strerror(errno));
-  }
+    : path_(path), temporary_(temporary_path(path)), durable_(durable) {
+  // A new name of this process's, created exclusively and never through a link, so that
+  // nothing planted under it (a link to a file elsewhere) is ever written to.
+  fd_ = create_new_file(temporary_);
 }
 
 AtomicFile::~AtomicFile() {
@@ -82,11 +84,6 @@ void write_file_atomically(const fs::path& path, const std::string& text, bool d
 
 namespace {
 
-/// What a run writes directly inside its folder (--force removes these, and *.mp4).
-constexpr const char* kRunOutputs[] = {
-    "diagnostics.csv", "run.json", "diagnostics.png", "particles", "frames",
-    "checkpoint.bin",  "vtk",      "particles.pvd"};
-
 /// The pid written in the lock file at `fd`, as text ("unknown" if unreadable).
 std::string lock_holder(int fd) {
   char buffer[32] = {};
@@ -112,16 +109,41 @@ bool empty_but_the_lock(const fs::path& dir) {
   return true;
 }
 
-void remove_run_outputs(const fs::path& dir) {
-  std::error_code error;
-  for (const char* name : kRunOutputs) {
-    fs::remove_all(dir / name, error);
-    if (error) throw IoError(dir / name, "cannot remove: " + error.message());
+/// Removes `path` if it is a plain file (checked by check_run_folder before), or a link
+/// (the link itself, never what it points to).
+void remove_own_file(const fs::path& path) {
+  if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
+    throw IoError(path, std::string("cannot remove: ") + std::strerror(errno));
   }
-  for (const auto& entry : fs::directory_iterator(dir, error)) {
-    if (entry.path().extension() == ".mp4" && entry.is_regular_file()) {
-      fs::remove(entry.path(), error);
+}
+
+/// What --force removes: the files a run writes, by name (kRunFiles, `extra_files`, the
+/// temporaries, and the numbered files and temporaries of kRunSubfolders, whose folders go
+/// too once empty). Anything else in the folder stays.
+void remove_run_outputs(const fs::path& dir, const std::vector<std::string>& extra_files) {
+  for (const char* name : kRunFiles)
+    remove_own_file(dir / name);
+  for (const std::string& name : extra_files)
+    remove_own_file(dir / name);
+  const auto remove_entries_where = [](const fs::path& folder, auto&& also) {
+    std::error_code error;
+    std::vector<fs::path> doomed;
+    for (const auto& entry : fs::directory_iterator(folder, error)) {
+      const std::string name = entry.path().filename().string();
+      if (also(name)) doomed.push_back(entry.path());
     }
+    if (error) throw IoError(folder, "cannot list: " + error.message());
+    for (const fs::path& path : doomed)
+      remove_own_file(path);
+  };
+  remove_entries_where(
+      dir, [&](const std::string& name) { return is_run_temporary(name, extra_files); });
+  for (const RunSubfolder& folder : kRunSubfolders) {
+    const fs::path sub = dir / folder.name;
+    std::error_code error;
+    if (!fs::is_directory(fs::symlink_status(sub, error))) continue;
+    remove_entries_where(sub, [&](const std::string& name) { return is_run_file(name, folder); });
+    ::rmdir(sub.c_str());  // only if empty: a user's files in it stay, and so does it
   }
 }
 
@@ -129,8 +151,17 @@ void remove_run_outputs(const fs::path& dir) {
 
 OutputLock::OutputLock(const fs::path& dir) {
   const fs::path path = dir / kLockFileName;
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  // Never through a link, never a FIFO or device, never a hard link to a file elsewhere:
+  // the lock file is truncated and written below.
+  check_plain_file(path);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0644);
   if (fd < 0) throw IoError(path, std::string("cannot create lock file: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_nlink != 1) {
+    ::close(fd);
+    check_plain_file(path);  // names what it is
+    throw InputError(path, "is not a plain file with one link");
+  }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) throw_in_use(dir, fd);
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
@@ -173,14 +204,17 @@ OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
 }
 
 void check_output_dir_free(const fs::path& dir) {
-  const int fd = ::open((dir / kLockFileName).c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  const fs::path path = dir / kLockFileName;
+  if (!plain_file_problem(path).empty()) return;  // refused by check_run_folder, not held
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
   if (fd < 0) return;  // no lock file: nobody holds the folder
   // A shared lock is refused while another process holds the exclusive one.
   if (::flock(fd, LOCK_SH | LOCK_NB) != 0) throw_in_use(dir, fd);
   ::close(fd);
 }
 
-OutputLock prepare_output_dir(const fs::path& dir, bool force) {
+OutputLock prepare_output_dir(const fs::path& dir, bool force,
+                              const std::vector<std::string>& extra_files) {
   std::error_code error;
   if (fs::exists(dir, error)) {
     if (!fs::is_directory(dir, error)) throw IoError(dir, "exists and is not a folder");
@@ -190,19 +224,21 @@ OutputLock prepare_output_dir(const fs::path& dir, bool force) {
                     "output folder exists and is not empty; pass --force to replace the "
                     "files a run writes there");
     }
+    // Before anything is written: nothing planted under a name the run writes.
+    check_run_folder(dir, extra_files);
   }
   fs::create_directories(dir, error);
   if (error) throw IoError(dir, "cannot create output folder: " + error.message());
   OutputLock lock(dir);
-  if (force) remove_run_outputs(dir);
+  if (force) remove_run_outputs(dir, extra_files);
   // Probe that the folder is writable now rather than after the first step.
-  const fs::path probe = dir / ".write-test";
-  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const fs::path probe = temporary_path(dir / ".write-test");
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) {
     throw IoError(dir, std::string("output folder is not writable: ") + std::strerror(errno));
   }
   ::close(fd);
-  fs::remove(probe, error);
+  ::unlink(probe.c_str());
   return lock;
 }
 
@@ -216,10 +252,14 @@ std::string output_name_problem(const std::string& name) {
       return "must not hold quotes, backslashes or control characters";
     }
   }
-  for (const char* own : kRunOutputs) {
+  for (const char* own : kRunFiles) {
     if (name == own) return "'" + name + "' is one of the files the run writes";
   }
-  if (name == kLockFileName || name.starts_with(".write-test") || name.ends_with(".tmp")) {
+  for (const RunSubfolder& own : kRunSubfolders) {
+    if (name == own.name) return "'" + name + "' is one of the folders the run writes";
+  }
+  if (name == kLockFileName || !temporary_of(name).empty() || name.starts_with(".partial-") ||
+      name.starts_with(".write-test")) {
     return "'" + name + "' is one of the files the run writes";
   }
   return "";
@@ -227,10 +267,9 @@ std::string output_name_problem(const std::string& name) {
 
 bool remove_output_file(const fs::path& dir, const std::string& name) {
   if (!output_name_problem(name).empty()) return false;
-  std::error_code error;
   const fs::path path = dir / name;
-  if (!fs::is_regular_file(fs::symlink_status(path, error))) return false;
-  return fs::remove(path, error);
+  if (!plain_file_problem(path, false).empty()) return false;
+  return ::unlink(path.c_str()) == 0;
 }
 
 }  // namespace sph::io

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace sph::io {
 
@@ -41,10 +42,15 @@ void check_output_dir_free(const std::filesystem::path& dir);
 
 /// Creates `dir` (and its parents) and locks it. If it is held by another run, throws
 /// InputError and changes nothing. If it exists and is not empty (the lock file aside),
-/// throws IoError unless `force`; with `force`, removes only what a run writes there
-/// (diagnostics.csv, run.json, diagnostics.png, particles/, frames/, checkpoint.bin, vtk/,
-/// particles.pvd, *.mp4) and leaves anything else alone. Returns the held lock.
-[[nodiscard]] OutputLock prepare_output_dir(const std::filesystem::path& dir, bool force);
+/// throws IoError unless `force`. Whatever lies in it under a name a run writes must be a
+/// plain file or folder of its own (check_run_folder, with `extra_files` such as the
+/// video's name): a link, FIFO, device or hard link there is refused with InputError
+/// before anything is written. With `force`, removes only the files a run writes, by name
+/// (run_folder.hpp's kRunFiles, `extra_files`, the temporaries, and the numbered files of
+/// frames/, particles/ and vtk/, each folder too once empty) and leaves anything else
+/// alone. Returns the held lock.
+[[nodiscard]] OutputLock prepare_output_dir(const std::filesystem::path& dir, bool force,
+                                            const std::vector<std::string>& extra_files = {});
 
 /// Why `name` cannot be a file the run writes directly inside its output folder, or ""
 /// if it can: it must be a plain name (no '/', not "." or "..", no quote, backslash or
@@ -52,7 +58,7 @@ void check_output_dir_free(const std::filesystem::path& dir);
 std::string output_name_problem(const std::string& name);
 
 /// Removes DIR/`name` if `name` passes output_name_problem and DIR/`name` is a plain file
-/// (not a link or folder). Returns whether a file was removed.
+/// (one link; not a link, folder or special file). Returns whether a file was removed.
 bool remove_output_file(const std::filesystem::path& dir, const std::string& name);
 
 }  // namespace sph::io

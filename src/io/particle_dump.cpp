@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io_error.hpp"
+#include "run_folder.hpp"
 
 namespace sph::io {
 
@@ -19,9 +20,7 @@ std::filesystem::path particle_dump_path(const std::filesystem::path& dir, std::
 }
 
 void write_particle_dump(const std::filesystem::path& path, const Particles& p) {
-  std::error_code error;
-  std::filesystem::create_directories(path.parent_path(), error);
-  if (error) throw IoError(path.parent_path(), "cannot create folder: " + error.message());
+  make_run_subfolder(path.parent_path());  // never through a link planted in the folder
   // Rows in id order, so dumps of one run line up whatever the memory order. Written in
   // chunks, so a dump of a million particles needs no copy of its text in memory.
   std::vector<std::uint32_t> by_id(p.size());

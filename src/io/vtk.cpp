@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "io_error.hpp"
+#include "run_folder.hpp"
 
 namespace sph::io {
 
@@ -200,9 +201,7 @@ std::string encode_pvd(const std::vector<VtkStep>& steps) {
 
 VtkSeries::VtkSeries(fs::path dir, std::vector<VtkStep> steps)
     : dir_(std::move(dir)), steps_(std::move(steps)) {
-  std::error_code error;
-  fs::create_directories(dir_ / "vtk", error);
-  if (error) throw IoError(dir_ / "vtk", "cannot create folder: " + error.message());
+  make_run_subfolder(dir_ / "vtk");  // never through a link planted in the folder
 }
 
 void VtkSeries::write(const Particles& particles, std::int64_t step, double time) {

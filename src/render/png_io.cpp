@@ -1,5 +1,6 @@
 #include "render/png_io.hpp"
 
+#include <fcntl.h>
 #include <png.h>
 #include <unistd.h>
 
@@ -72,7 +73,11 @@ void write_png(const std::filesystem::path& path, const Image& image, int compre
     throw std::runtime_error("write_png " + path.string() + ": malformed image");
   }
   const std::filesystem::path temp = temporary_name(path);
-  std::FILE* raw = std::fopen(temp.c_str(), "wb");
+  // A new file of this process's, never an existing one, never through a link (a link
+  // planted under the temporary's name is refused, not written to); renamed into place.
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  std::FILE* raw = fd >= 0 ? ::fdopen(fd, "wb") : nullptr;
+  if (fd >= 0 && !raw) ::close(fd);
   if (!raw) {
     throw std::runtime_error("write_png " + path.string() + ": cannot create " + temp.string() +
                              ": " + std::strerror(errno));
