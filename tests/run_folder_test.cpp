@@ -362,4 +362,20 @@ TEST(RunFolderProcess, CheckpointLargerThanTheMemoryIsRefusedBeforeItIsRead) {
       << read_file(base / "resume.log");
 }
 
+// A run's CSV with a tail of 64 GiB (sparse) after its rows: --resume reads no more than
+// the checkpoint's rows can take, cuts the tail and goes on (it read the whole file).
+TEST(RunFolderProcess, CsvWithAHugeTailIsCutNotRead) {
+  const fs::path base = fresh_dir("csv_tail");
+  const fs::path dir = base / "run";
+  std::vector<std::string> args = small_run(dir);
+  args.insert(args.end(), {"--checkpoint-every", "1e-9", "--no-render"});
+  ASSERT_EQ(run_for(args, base / "model.log"), 0) << read_file(base / "model.log");
+  const std::string rows = read_file(dir / "diagnostics.csv");
+  fs::resize_file(dir / "diagnostics.csv", std::uintmax_t{64} << 30);
+  EXPECT_EQ(run_for({"--resume", dir.string(), "--no-plot", "--quiet"}, base / "resume.log", 60.0),
+            0)
+      << read_file(base / "resume.log");
+  EXPECT_EQ(read_file(dir / "diagnostics.csv"), rows);
+}
+
 }  // namespace

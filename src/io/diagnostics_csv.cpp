@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cinttypes>
@@ -37,11 +38,19 @@ DiagnosticsCsv::DiagnosticsCsv(const std::filesystem::path& path, std::int64_t k
   // Written in place: a plain file of this run's only (not a link, FIFO or a hard link
   // that shares its bytes with a file elsewhere).
   fd_ = open_plain_file(path, O_RDWR, "the run's CSV to continue it");
-  // Read it whole: the header and `keep_rows` complete rows must be there.
+  // The header and `keep_rows` complete rows must be there; what lies after them is cut
+  // below, so no more is read than they can take (a row is at most kMaxRowBytes, as
+  // write() builds it): a planted file of any length costs no more memory than that.
+  if (keep_rows < 0 || keep_rows > (std::int64_t{1} << 40)) {
+    throw InputError(
+        path, "the checkpoint's row count " + std::to_string(keep_rows) + " is out of range");
+  }
+  const std::size_t limit = std::strlen(kHeader) + std::strlen(kTrailingColumns) + 2 +
+                            static_cast<std::size_t>(keep_rows) * kMaxRowBytes;
   std::string text;
   char buffer[1 << 16];
-  for (;;) {
-    const ssize_t got = ::read(fd_, buffer, sizeof buffer);
+  while (text.size() < limit) {
+    const ssize_t got = ::read(fd_, buffer, std::min(sizeof buffer, limit - text.size()));
     if (got < 0 && errno == EINTR) continue;
     if (got < 0) throw IoError(path, errno_text("read failed"));
     if (got == 0) break;
@@ -100,7 +109,7 @@ void DiagnosticsCsv::append(const std::string& text) {
 void DiagnosticsCsv::write(const Diagnostics& d) {
   // std::to_chars: the shortest text that reads back to the same double (exact round trip,
   // like %.17g, but several times faster; a row is written at every step).
-  char row[512];
+  char row[kMaxRowBytes];
   char* out = row;
   char* const end = row + sizeof row;
   auto put = [&](auto value) {

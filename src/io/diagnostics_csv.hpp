@@ -23,6 +23,8 @@ class DiagnosticsCsv {
   /// The columns after them: the potentials of the wall force (S-22) and of gravity, both
   /// part of total_energy (0 in a scene without walls or gravity).
   static constexpr const char* kTrailingColumns = "wall_energy,gravity_energy";
+  /// The longest row write() makes [bytes], newline included.
+  static constexpr std::size_t kMaxRowBytes = 512;
 
   /// Creates the file (it must not exist) and writes the header. Throws IoError.
   explicit DiagnosticsCsv(const std::filesystem::path& path);
