@@ -110,6 +110,58 @@ TEST(Names, ABadFileStemIsReportedAsTheDefault) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Keys: the unknown-key check and the reader agree on what a key is. A quoted key is one
+// segment, dots included: `"time.t_end"` is not time.t_end, and is refused as unknown
+// (it used to pass the check, which joined the segments with dots, and be ignored by the
+// reader, which split them again: the run took the default).
+
+TEST(Keys, AQuotedKeyHoldingADotIsOneUnknownKey) {
+  struct Case {
+    std::string scene;
+    std::string key;  // as the message names it
+    int line;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"\"time.t_end\" = -1\n", "\"time.t_end\"", 1},
+           {"[time]\nt_end = 1.0\n[\"time.x\"]\n", "\"time.x\"", 3},
+           {"[\"time.t_end\"]\n", "\"time.t_end\"", 1},
+           {"[fluid]\n\"viscosity.alpha\" = -1\n", "fluid.\"viscosity.alpha\"", 2},
+           {"\"fluid.viscosity\" = { alpha = -1 }\n", "\"fluid.viscosity\"", 1},
+           {"[time]\nt_end = 1.0\n[\"fluid.viscosity\"]\nalpha = -1\n", "\"fluid.viscosity\"", 3},
+           {"time.\"t_end.x\" = 1\n", "time.\"t_end.x\"", 1},
+       }) {
+    SCOPED_TRACE(c.scene);
+    const Refusal error = refusal(c.scene);
+    ASSERT_TRUE(error.refused) << "the key was silently ignored";
+    EXPECT_EQ(error.key, c.key) << error.message;
+    EXPECT_NE(error.message.find("hostile.toml:" + std::to_string(c.line) + ":"), std::string::npos)
+        << error.message;
+    EXPECT_NE(error.message.find("unknown"), std::string::npos) << error.message;
+  }
+}
+
+// The spellings TOML reads as the same key are the key: each is read (and -1 refused).
+TEST(Keys, QuotedSegmentsWithoutDotsAreTheKeyItself) {
+  for (const std::string scene :
+       {"[time]\n\"t_end\" = -1\n", "\"time\".t_end = -1\n", "\"time\".\"t_end\" = -1\n",
+        "['time']\n't_end' = -1\n", "time = { t_end = -1 }\n", "[\"time\"]\nt_end = -1\n"}) {
+    SCOPED_TRACE(scene);
+    const Refusal error = refusal(scene);
+    EXPECT_EQ(error.key, "time.t_end") << error.message;
+    EXPECT_NE(error.message.find(", got -1"), std::string::npos) << error.message;
+  }
+}
+
+// Other names that are no key: empty segments, spaces, an array of tables.
+TEST(Keys, EmptyAndSpacedNamesAreUnknown) {
+  for (const std::string scene : {"\"\" = 1\n", "[time]\n\"\" = 1\n", "[\"\".time]\nt_end = -1\n",
+                                  "[time]\n\"t_end \" = -1\n", "[[time]]\nt_end = -1\n"}) {
+    SCOPED_TRACE(scene);
+    EXPECT_TRUE(refusal(scene).refused);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Counts and loop bounds.
 
 TEST(Counts, WallParticlesAreCountedBeforeTheyAreLaid) {

@@ -984,8 +984,11 @@ void SceneReader::reject_unknown_keys() const {
   const auto visit = [&](const auto& self, const toml::table& table,
                          const std::string& prefix) -> void {
     for (auto&& [name, node] : table) {
-      const std::string path =
-          prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+      // A segment that is not a bare key ("time.t_end", "", "a b") is shown quoted, as TOML
+      // writes it: no key of the table is quoted, so it is unknown (find() reads segments
+      // split at dots, and would never see it).
+      const std::string segment = key_segment(name.str());
+      const std::string path = prefix.empty() ? segment : prefix + "." + segment;
       if (find_key(path) != nullptr) continue;
       if (is_group(path)) {
         if (const toml::table* sub = node.as_table()) {

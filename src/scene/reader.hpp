@@ -84,6 +84,29 @@ inline std::string_view type_name(const toml::node& node) {
   return "nothing";
 }
 
+/// A key segment as TOML writes it: bare (A-Z a-z 0-9 _ -) as it is, else quoted.
+inline std::string key_segment(std::string_view name) {
+  const bool bare = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+  return bare ? std::string(name) : toml_string(name);
+}
+
+/// The node at a dotted path of bare segments ("fluid.viscosity.alpha"): table by table,
+/// each segment one key, or nullptr. (toml::at_path would also read "[n]" as an index.)
+inline const toml::node* node_at(const toml::table& root, std::string_view path) {
+  const toml::table* table = &root;
+  for (;;) {
+    const auto dot = path.find('.');
+    const toml::node* node = table->get(path.substr(0, dot));
+    if (node == nullptr || dot == std::string_view::npos) return node;
+    table = node->as_table();
+    if (table == nullptr) return nullptr;
+    path.remove_prefix(dot + 1);
+  }
+}
+
 inline std::string position_text(const std::string& file, const toml::source_position& position) {
   return file + ":" + std::to_string(position.line) + ":" + std::to_string(position.column);
 }
@@ -100,11 +123,9 @@ class SceneReader {
         overrides_(std::move(overrides)) {}
 
   /// The node at a dotted path, or nullptr.
-  const toml::node* find(std::string_view key) const { return root_.at_path(key).node(); }
+  const toml::node* find(std::string_view key) const { return node_at(root_, key); }
   /// The node the file itself wrote at a dotted path (no override), or nullptr.
-  const toml::node* find_in_file(std::string_view key) const {
-    return file_root_.at_path(key).node();
-  }
+  const toml::node* find_in_file(std::string_view key) const { return node_at(file_root_, key); }
 
   /// Where an error about `key` points: the override that set it, else `region` or the
   /// key's node, else the nearest enclosing table written in the file, else the file.
