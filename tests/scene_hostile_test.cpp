@@ -162,6 +162,177 @@ TEST(Keys, EmptyAndSpacedNamesAreUnknown) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Nesting and size are bounded before the TOML parser sees the text: toml++ recurses once
+// per level, and a table header, an array or an inline table 50,000 levels deep crashed it
+// (SIGSEGV, its stack). The limits: 64 levels, 1 MiB of scene, 16 KiB a string, 1000
+// wall segments.
+
+TEST(Bounds, DeepNestingIsRefusedBeforeParsing) {
+  const std::string deep = std::string(50000, '[');
+  std::string dotted = "a";
+  for (int i = 0; i < 50000; ++i)
+    dotted += ".a";
+  std::string inline_tables = "x = ";
+  for (int i = 0; i < 50000; ++i)
+    inline_tables += "{a=";
+  struct Case {
+    std::string label, scene, key;
+    int line;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"header", "[time]\nt_end = 1.0\n[" + dotted + "]\n", "", 3},
+           {"array-of-tables header", "[[" + dotted + "]]\n", "", 1},
+           {"dotted key", dotted + " = 1\n", "", 1},
+           {"array", "# [[[ in a comment\n[initial]\nu = " + deep + "\n", "initial.u", 3},
+           {"inline tables", "\n" + inline_tables + "1\n", "x", 2},
+           {"arrays in a table", "[domain]\nsize = " + std::string(65, '[') + "1]\n", "domain.size",
+            2},
+       }) {
+    SCOPED_TRACE(c.label);
+    const Refusal error = refusal(c.scene);
+    ASSERT_TRUE(error.refused);
+    EXPECT_EQ(error.key, c.key) << error.message;
+    EXPECT_NE(error.message.find("hostile.toml:" + std::to_string(c.line) + ":"), std::string::npos)
+        << error.message;
+    EXPECT_NE(error.message.find("more than 64 levels"), std::string::npos) << error.message;
+    EXPECT_LT(error.message.size(), short_message) << error.message;
+  }
+  // An override's value is TOML too.
+  const Refusal set = refusal("[time]\nt_end = 1.0\n", {"domain.size=" + deep});
+  EXPECT_NE(set.message.find("--set domain.size="), std::string::npos) << set.message;
+  EXPECT_NE(set.message.find("more than 64 levels"), std::string::npos) << set.message;
+}
+
+// Brackets and dots inside strings and comments are no nesting; 64 levels pass.
+TEST(Bounds, NestingInStringsAndCommentsAndUpTo64LevelsPasses) {
+  const std::string deep(100, '[');
+  // u does not compile: refused at initial.u, after parsing.
+  EXPECT_EQ(refusal("# " + deep + "\n[initial]\nu = \"" + deep + "\" # " + deep +
+                    "\n[time]\nt_end = 1.0 # " + deep + "\n")
+                .key,
+            "initial.u");
+  EXPECT_EQ(refusal("[initial]\nu = '''\n" + deep + "'''\n").key, "initial.u");
+  EXPECT_EQ(refusal("[initial]\nu = \"\"\"\\\"" + deep + "\"\"\"\n").key, "initial.u");
+  EXPECT_EQ(refusal("[initial]\nu = '" + deep + "'\n").key, "initial.u");
+  std::string header64 = "[a";
+  for (int i = 1; i < 64; ++i)
+    header64 += ".a";
+  const Refusal at_limit = refusal(header64 + "]\n");
+  EXPECT_NE(at_limit.message.find("unknown group [a]"), std::string::npos) << at_limit.message;
+  const Refusal over = refusal(header64 + ".a]\n");
+  EXPECT_NE(over.message.find("more than 64 levels"), std::string::npos) << over.message;
+  const Refusal array64 = refusal("x = " + std::string(64, '[') + std::string(64, ']') + "\n");
+  EXPECT_NE(array64.message.find("unknown key"), std::string::npos) << array64.message;
+  EXPECT_FALSE(refusal("[time]\nt_end = 1.5\ncfl = 0.125\n[domain]\nsize = [1.5, 1.25]\n").refused);
+}
+
+TEST(Bounds, ASceneOverOneMebibyteIsRefusedBeforeParsing) {
+  const std::string comment = "# " + std::string((1 << 19) - 3, 'c') + "\n";  // 512 KiB
+  const std::string scene = "[time]\nt_end = 1.0\n";
+  const std::string at_limit =
+      comment + "# " + std::string(comment.size() - 3 - scene.size(), 'c') + "\n" + scene;
+  ASSERT_EQ(at_limit.size(), 1u << 20);
+  EXPECT_FALSE(refusal(at_limit).refused);
+  const Refusal big = refusal(comment + at_limit);
+  ASSERT_TRUE(big.refused);
+  EXPECT_EQ(big.key, "");
+  EXPECT_EQ(big.message.rfind("hostile.toml: ", 0), 0u) << big.message;
+  EXPECT_NE(big.message.find("more than the 1048576"), std::string::npos) << big.message;
+  // A file, refused before it is read.
+  const fs::path file = fs::path(SPH_BINARY_DIR) / "hostile_big.toml";
+  std::ofstream(file, std::ios::binary) << comment << at_limit;
+  try {
+    sph::scene::load_scene(file);
+    ADD_FAILURE() << "loaded";
+  } catch (const SceneError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind(file.string() + ": ", 0), 0u) << error.what();
+    EXPECT_NE(std::string(error.what()).find("more than the 1048576"), std::string::npos);
+  }
+}
+
+// Every string the reader takes is at most 16 KiB, in the file or from --set; every array
+// is bounded (walls.segments: 1000).
+TEST(Bounds, StringsAndArraysAreBounded) {
+  const std::string long_text(16 * 1024 + 1, 'd');
+  for (const std::string key : {"description", "initial.u", "initial.v", "particles.fill",
+                                "walls.region", "output.dye", "output.colormap"}) {
+    SCOPED_TRACE(key);
+    const Refusal set = refusal("[time]\nt_end = 1.0\n", {key + "=" + long_text});
+    EXPECT_EQ(set.key, key) << set.message;
+    EXPECT_NE(set.message.find("more than 16384"), std::string::npos) << set.message;
+  }
+  const Refusal file = refusal("description = \"" + long_text + "\"\n");
+  EXPECT_EQ(file.key, "description");
+  EXPECT_NE(file.message.find("hostile.toml:1:"), std::string::npos) << file.message;
+  EXPECT_FALSE(refusal("description = \"" + long_text.substr(1) + "\"\n").refused);
+  std::string segments = "[walls]\nsegments = [";
+  for (int i = 0; i < 1001; ++i)
+    segments += "[0.1, 0.1, 0.9, 0.1],";
+  const Refusal many = refusal(segments + "]\n");
+  EXPECT_EQ(many.key, "walls.segments");
+  EXPECT_NE(many.message.find("more than 1000"), std::string::npos) << many.message;
+}
+
+// ---------------------------------------------------------------------------------------------
+// What a run writes it reads back: its name and every string are UTF-8 (run.json is JSON, and
+// nlohmann wrote bytes that are not as U+FFFD: --resume then found another name), bounded, and
+// the resolved scene of the largest scene the reader accepts reads back.
+
+TEST(WrittenReadsBack, TextThatIsNotUtf8IsRefusedAtItsKey) {
+  for (const std::string key : {"name", "description", "output.colormap", "output.video_name",
+                                "initial.u", "particles.fill"}) {
+    for (const std::string bad : {"a\xff"
+                                  "b",
+                                  "\xc3", "\xed\xa0\x80", "\xc0\xaf"}) {
+      SCOPED_TRACE(key);
+      const std::string value = key == "output.video_name" ? bad + ".mp4" : bad;
+      const Refusal error = refusal("[time]\nt_end = 1.0\n", {key + "=" + value});
+      EXPECT_EQ(error.key, key) << error.message;
+      EXPECT_NE(error.message.find("UTF-8"), std::string::npos) << error.message;
+    }
+  }
+  // The default name, the file's stem, too.
+  try {
+    sph::scene::parse_scene("[time]\nt_end = 1.0\n", "a\xff.toml");
+    ADD_FAILURE() << "accepted a stem that is not UTF-8";
+  } catch (const SceneError& error) {
+    EXPECT_EQ(error.key(), "name");
+    EXPECT_NE(std::string(error.what()).find("UTF-8"), std::string::npos) << error.what();
+  }
+  EXPECT_FALSE(refusal("name = \"r\\u00e9sum\\u00e9 \\U0001F30A\"\n").refused);
+}
+
+// The largest resolved scene: every string at 16 KiB of the characters to_toml writes longest
+// (\u0001, six bytes each), the most wall segments at full precision. It reads back, under the
+// 1 MiB a scene may hold.
+TEST(WrittenReadsBack, TheLargestSceneReadsBackFromItsResolvedText) {
+  const std::string control = [] {
+    std::string text;
+    for (int i = 0; i < 16 * 1024; ++i)
+      text += "\\u0001";
+    return text;
+  }();
+  std::string sum = "0";
+  while (sum.size() + 2 <= 16 * 1024)
+    sum += "+x";
+  std::string scene = "description = \"" + control + "\"\n[domain]\nperiodic_x = false\n";
+  scene += "periodic_y = false\n[initial]\nu = \"" + sum + "\"\nv = \"" + sum + "\"\n";
+  scene += "[particles]\nspacing = 0.05\nfill = \"" + sum + "\"\n[output]\ncolormap = \"" +
+           control + "\"\ndye = \"" + sum + "\"\n[walls]\nregion = \"" + sum.substr(0, 999) +
+           " > 1e300\"\nsegments = [";
+  for (int i = 0; i < 1000; ++i)
+    scene += "[0.123456789012345, 0.123456789012345, 0.823456789012345, 0.823456789012347],";
+  scene += "]\n";
+  ASSERT_LT(scene.size(), std::size_t{1} << 20);
+  const sph::scene::Scene loaded = sph::scene::parse_scene(scene, "largest.toml");
+  const std::string resolved = sph::scene::to_toml(loaded);
+  EXPECT_LE(resolved.size(), std::size_t{1} << 20);
+  const sph::scene::Scene again = sph::scene::parse_scene(resolved, "largest.toml");
+  EXPECT_EQ(sph::scene::to_toml(again), resolved);
+  EXPECT_EQ(again.description.size(), 16u * 1024u);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Counts and loop bounds.
 
 TEST(Counts, WallParticlesAreCountedBeforeTheyAreLaid) {
@@ -261,7 +432,7 @@ TEST(Attribution, CoreChecksNameFieldsAndTheSceneMapsThemToKeys) {
 // Messages quote at most ~60 bytes of a value.
 
 TEST(Messages, QuoteAtMostSixtyBytesOfAValue) {
-  const std::string huge(1 << 20, 'x');
+  const std::string huge(8000, 'x');  // under the 16 KiB of a string
   for (const Refusal& error :
        {refusal("[initial]\nu = \"" + huge + " +\"\n"),
         refusal("[initial]\nu = \"1\"\n", {"initial.u=" + huge + "+"}),

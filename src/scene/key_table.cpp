@@ -456,7 +456,7 @@ Key segments_key() {
   Key key = base("walls.segments", KeyKind::segments, "length",
                  "straight walls [[x0, y0, x1, y1], ...], particles every ~spacing end to end");
   key.default_text = "[]";
-  key.rule = "inside the box along closed axes";
+  key.rule = "at most 1000; inside the box along closed axes";
   key.after_layout = true;
   key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
     scene.walls.segments = reader.segments("walls.segments");
@@ -896,7 +896,7 @@ std::vector<Key> output_keys() {
 std::vector<Key> all_keys() {
   Key description = base("description", KeyKind::text, "-", "free text for run.json");
   description.default_text = "\"\"";
-  description.rule = "any";
+  description.rule = "at most 16384 bytes of UTF-8";
   description.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
     scene.description = reader.text("description", "");
   };

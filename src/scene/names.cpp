@@ -8,7 +8,7 @@ namespace sph::scene::detail {
 
 std::string name_rule() {
   return "1 to " + std::to_string(max_name_bytes) +
-         " bytes; no / \\ .. quotes or control characters; not starting with - or .";
+         " bytes of UTF-8; no / \\ .. quotes or control characters; not starting with - or .";
 }
 
 std::optional<std::string> name_problem(std::string_view name) {
@@ -17,6 +17,8 @@ std::optional<std::string> name_problem(std::string_view name) {
     return "is " + std::to_string(name.size()) + " bytes long, more than " +
            std::to_string(max_name_bytes);
   }
+  // It is written to run.json (JSON) and compared with the checkpoint's on --resume.
+  if (invalid_utf8_at(name)) return "must be valid UTF-8";
   for (const char c : name) {
     const auto byte = static_cast<unsigned char>(c);
     if (byte < 0x20 || byte == 0x7f) return "must not hold control characters";

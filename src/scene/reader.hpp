@@ -20,6 +20,15 @@
 
 namespace sph::scene::detail {
 
+/// The longest string a key takes [bytes]: a page of description, an expression far longer
+/// than any scene's (the longest shipped one is under 200 bytes). With at most max_segments
+/// wall segments, it keeps the resolved scene (to_toml, which may write a byte as a six-byte
+/// \u escape) under structure.hpp's max_scene_bytes, so that it reads back.
+inline constexpr std::size_t max_text_bytes = 16 * 1024;
+
+/// The most wall segments walls.segments takes.
+inline constexpr std::size_t max_segments = 1000;
+
 /// A name of a choice key and the value it stands for.
 template <class T>
 struct Choice {
@@ -189,18 +198,32 @@ class SceneReader {
     fail(key, "expected a boolean (true or false), got " + std::string(type_name(*node)));
   }
 
+  /// A string of valid UTF-8, at most max_text_bytes long (run.json is JSON, and a
+  /// checkpoint's resolved scene must read back).
   std::string text(std::string_view key, std::string fallback) const {
     const toml::node* node = find(key);
     if (node == nullptr) return fallback;
-    if (const auto* value = node->as_string()) return value->get();
+    if (const auto* value = node->as_string()) return checked_text(key, value->get());
     fail(key, "expected a string, got " + std::string(type_name(*node)));
   }
 
-  /// An expression: a string, or a number (taken as its text).
+  /// The bounds of text(): valid UTF-8, at most max_text_bytes.
+  const std::string& checked_text(std::string_view key, const std::string& value) const {
+    if (value.size() > max_text_bytes) {
+      fail(key, "is " + std::to_string(value.size()) + " bytes long, more than " +
+                    std::to_string(max_text_bytes));
+    }
+    if (const auto at = invalid_utf8_at(value)) {
+      fail(key, "is not valid UTF-8 (byte " + std::to_string(*at) + ")");
+    }
+    return value;
+  }
+
+  /// An expression: a string (bounded as text()), or a number (taken as its text).
   std::string expression(std::string_view key, std::string fallback) const {
     const toml::node* node = find(key);
     if (node == nullptr) return fallback;
-    if (const auto* value = node->as_string()) return value->get();
+    if (const auto* value = node->as_string()) return checked_text(key, value->get());
     if (const auto* value = node->as_integer()) return std::to_string(value->get());
     if (const auto* value = node->as_floating_point()) return number_text(value->get());
     fail(key, "expected an expression (a string), got " + std::string(type_name(*node)));
@@ -257,6 +280,10 @@ class SceneReader {
     const toml::array* array = node->as_array();
     const std::string expected = "expected an array of [x0, y0, x1, y1] arrays, got ";
     if (array == nullptr) fail(key, expected + std::string(type_name(*node)));
+    if (array->size() > max_segments) {
+      fail(key,
+           std::to_string(array->size()) + " segments, more than " + std::to_string(max_segments));
+    }
     std::vector<WallSegment> out;
     for (const toml::node& element : *array) {
       const toml::array* four = element.as_array();

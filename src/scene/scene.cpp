@@ -20,6 +20,7 @@
 #include "reader.hpp"
 #include "sph/lattice.hpp"
 #include "sph/walls.hpp"
+#include "structure.hpp"
 #include "text.hpp"
 
 namespace sph::scene {
@@ -209,6 +210,9 @@ std::map<std::string, std::string> apply_overrides(toml::table& root,
     const std::string key = trim(std::string_view(text).substr(0, equals));
     const std::string value = trim(std::string_view(text).substr(equals + 1));
     const Key* spec = find_key(key);
+    if (const auto problem = structure_problem("value = " + value)) {
+      throw SceneError(where, key, problem->message);
+    }
     if (spec == nullptr) {
       std::string group = parent_of(key);
       while (!group.empty() && !is_group(group))
@@ -235,11 +239,19 @@ std::map<std::string, std::string> apply_overrides(toml::table& root,
   return applied;
 }
 
+std::string too_big(std::uintmax_t bytes) {
+  return "the scene is " + std::to_string(bytes) + " bytes, more than the " +
+         std::to_string(max_scene_bytes) + " (1 MiB) a scene may hold";
+}
+
 std::string read_file(const std::filesystem::path& file) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) {
     throw SceneError(file.string(), "", "cannot open scene file");
   }
+  // Refused before it is read (the text is checked again once read: it may have grown).
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  if (!error && size > max_scene_bytes) throw SceneError(file.string(), "", too_big(size));
   std::ifstream stream(file, std::ios::binary);
   std::ostringstream content;
   content << stream.rdbuf();
@@ -558,6 +570,14 @@ Scene load_scene(const std::filesystem::path& file, const std::vector<std::strin
 
 Scene parse_scene(const std::string& content, const std::filesystem::path& file,
                   const std::vector<std::string>& overrides, const LayoutCheck& check_layout) {
+  // Bounded before toml++ sees the text: it recurses once per level of nesting.
+  if (content.size() > max_scene_bytes)
+    throw SceneError(file.string(), "", too_big(content.size()));
+  if (const auto problem = structure_problem(content)) {
+    throw SceneError(
+        file.string() + ":" + std::to_string(problem->line) + ":" + std::to_string(problem->column),
+        problem->key, problem->message);
+  }
   if (const auto unsafe = find_unsafe_code_point(content)) {
     throw SceneError(
         file.string() + ":" + std::to_string(unsafe->line) + ":" + std::to_string(unsafe->column),

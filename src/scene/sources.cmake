@@ -4,4 +4,4 @@
 set(SPH_SCENE_SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/scene.cpp ${CMAKE_CURRENT_LIST_DIR}/key_table.cpp
     ${CMAKE_CURRENT_LIST_DIR}/names.cpp ${CMAKE_CURRENT_LIST_DIR}/reference.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/text.cpp)
+    ${CMAKE_CURRENT_LIST_DIR}/structure.cpp ${CMAKE_CURRENT_LIST_DIR}/text.cpp)

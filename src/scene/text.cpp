@@ -57,6 +57,15 @@ std::optional<std::pair<char32_t, std::size_t>> decode_utf8(std::string_view tex
   return std::pair<char32_t, std::size_t>{c, length};
 }
 
+std::optional<std::size_t> invalid_utf8_at(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto decoded = decode_utf8(text.substr(i));
+    if (!decoded) return i;
+    i += decoded->second;
+  }
+  return std::nullopt;
+}
+
 /// A TOML basic string of `text`, in ASCII: every non-ASCII character as a \u or \U
 /// escape (so that the text always reads back; see find_unsafe_code_point), bytes that are
 /// not UTF-8 as U+FFFD.

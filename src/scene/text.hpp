@@ -24,6 +24,10 @@ std::string toml_float(double value);
 /// nullopt if the sequence is not valid UTF-8 (overlong, surrogate, truncated, > U+10FFFF).
 std::optional<std::pair<char32_t, std::size_t>> decode_utf8(std::string_view text);
 
+/// The offset of the first byte of `text` that does not start a valid UTF-8 sequence, or
+/// nullopt when all of it is UTF-8.
+std::optional<std::size_t> invalid_utf8_at(std::string_view text);
+
 /// A TOML basic string of `text`, in ASCII: every non-ASCII character as a \u or \U
 /// escape (so that the text always reads back), bytes that are not UTF-8 as U+FFFD.
 std::string toml_string(std::string_view text);
