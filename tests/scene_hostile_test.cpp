@@ -274,6 +274,27 @@ TEST(Bounds, StringsAndArraysAreBounded) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Runs that would not end: the force criterion's factor is bounded like the Courant number,
+// by the steps it implies (the step at the pressure's acceleration scale c^2 / h, where
+// force_factor sqrt(h / |a|) = force_factor h / c, must reach t_end in at most 1e12 steps).
+
+TEST(Endless, ATinyForceFactorIsRefusedAtItsKey) {
+  const Refusal tiny = refusal("[time]\nt_end = 1.0\nadaptive = true\nforce_factor = 1e-300\n");
+  EXPECT_EQ(tiny.key, "time.force_factor") << tiny.message;
+  EXPECT_NE(tiny.message.find("hostile.toml:4:"), std::string::npos) << tiny.message;
+  EXPECT_NE(tiny.message.find("a run that would not end"), std::string::npos) << tiny.message;
+  EXPECT_EQ(refusal("[time]\nt_end = 1.0\nadaptive = true\n", {"time.force_factor=1e-15"}).key,
+            "time.force_factor");
+  // Without the adaptive step the factor is not used; ordinary factors pass.
+  EXPECT_FALSE(refusal("[time]\nt_end = 1.0\nforce_factor = 1e-300\n").refused);
+  for (const std::string factor : {"0.25", "0.01", "1e-6", "3.0"}) {
+    EXPECT_FALSE(
+        refusal("[time]\nt_end = 1.0\nadaptive = true\nforce_factor = " + factor + "\n").refused)
+        << factor;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // What a run writes it reads back: its name and every string are UTF-8 (run.json is JSON, and
 // nlohmann wrote bytes that are not as U+FFFD: --resume then found another name), bounded, and
 // the resolved scene of the largest scene the reader accepts reads back.

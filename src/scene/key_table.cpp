@@ -794,7 +794,7 @@ std::vector<Key> shifting_keys() {
 }
 
 std::vector<Key> time_keys() {
-  return {
+  std::vector<Key> keys{
       choice(
           "time.integrator", [](auto& s) -> auto& { return s.sim.time.integrator; },
           integrator_choices, "time.integrator",
@@ -817,6 +817,9 @@ std::vector<Key> time_keys() {
           "divergence.max_density_deviation", "-",
           "the run stops as diverged when a density leaves rho0 [1 - d, 1 + d]"),
   };
+  // (sph::kMaxSteps, check_combinations) its step at the acceleration c^2 / h.
+  at(keys, "time.force_factor").rule += "; with adaptive: t_end / (force_factor h / c) <= 1e12";
+  return keys;
 }
 
 std::vector<Key> output_keys() {

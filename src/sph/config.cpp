@@ -192,6 +192,24 @@ void check_combinations(const SimulationParams& p, bool walls) {
                approx(kMaxSteps) + ", a run that would not end");
     }
   }
+  if (p.time.adaptive) {
+    // The force criterion dt <= force_factor sqrt(h / |a|) (S-25) can only lower the step;
+    // its size is known only once the forces are. At the pressure's acceleration scale
+    // c^2 / h (where the Courant step cfl h / c is set) it is force_factor h / c: a factor
+    // that takes that step past kMaxSteps to t_end makes a run that would not end
+    // (force_factor = 1e-300 did).
+    const double dt = p.time.force_factor * p.smoothing_length / p.fluid.sound_speed;
+    const double steps = p.time.t_end / dt;
+    if (!(steps <= kMaxSteps)) {
+      std::array<char, 96> text{};
+      std::snprintf(text.data(), text.size(), "%.3g, %.3g steps to time.t_end = ", dt, steps);
+      fail("time.force_factor",
+           "makes the force criterion's time step force_factor h / c (at the acceleration c^2 / "
+           "h) " +
+               std::string(text.data()) + shortest(p.time.t_end) +
+               ": more than 1e+12, a run that would not end");
+    }
+  }
   if (p.shifting.active()) {
     // The shift moves particles down the concentration gradient. At a repulsive wall or a
     // free surface (where the concentration drops) it would push particles out, so it is
