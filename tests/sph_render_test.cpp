@@ -152,6 +152,46 @@ TEST(SphRender, OptionSpellingsAndOrder) {
   EXPECT_EQ(b.threads, 1024);
 }
 
+// An option that takes a value refuses an empty one, in either spelling (--out= and
+// --out ""), with a usage error naming the option and exit 2: `--out= -q` used to take the
+// next argument, making a run folder named "-q".
+TEST(SphRender, EmptyOptionValuesAreUsageErrors) {
+  const std::string s = scene("taylor_green");
+  for (const std::string option :
+       {"--out", "--set", "--steps", "--t-end", "--threads", "--dump-every", "--color",
+        "--color-range", "--mode", "--playback", "--checkpoint-every", "--vtk-every"}) {
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{s, option + "=", "-q", "--out", "d"},
+          std::vector<std::string>{s, "--out", "d", option + "=", "-q"},
+          std::vector<std::string>{s, "--out", "d", option, "", "-q"}}) {
+      SCOPED_TRACE(args[1] + " " + args[2] + " " + args[3]);
+      try {
+        const auto o = sph::app::parse_options(args);
+        ADD_FAILURE() << "accepted; out = '" << o.out.string() << "'";
+      } catch (const sph::app::UsageError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("empty"), std::string::npos) << message;
+        EXPECT_NE(message.find(option), std::string::npos) << message;
+      }
+    }
+  }
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--resume=", "-q"}, std::vector<std::string>{"--resume", ""},
+        std::vector<std::string>{s, "-o", "", "-q"}}) {
+    EXPECT_THROW(sph::app::parse_options(args), sph::app::UsageError) << args[0];
+  }
+  // In the command: exit 2, one line, and no folder "-q" (nor any) made.
+  const fs::path dir = fresh_dir("empty_out");
+  fs::create_directories(dir);
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  const Call r = call({s, "--out=", "-q", "--steps", "1", "--no-render", "--no-plot"});
+  fs::current_path(before);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir)) << "a folder was made";
+}
+
 // A short run in-process, twice in one process (no state survives a call): exit 0, the
 // CSV's header and rows for steps 0..2, run.json completed; the second folder the same.
 TEST(SphRender, ShortRunTwiceInOneProcess) {

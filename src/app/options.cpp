@@ -53,7 +53,13 @@ struct Table {
   CLI::App app{"", "sph-render"};
   std::map<const CLI::Option*, std::string> fixed;  ///< options --resume refuses -> name
   std::vector<std::string> scenes;                  ///< the positional arguments
+  std::map<std::string, std::string> values;        ///< "--out" -> "DIR": options with a value
 };
+
+/// "--out: expected DIR, got an empty value".
+UsageError empty_value(const std::string& option, const std::string& type) {
+  return UsageError(option + ": expected " + type + ", got an empty value (see --help)");
+}
 
 CLI::Option* value(Table& t, const std::string& names, const std::string& type,
                    const std::string& help, bool fixed) {
@@ -62,6 +68,8 @@ CLI::Option* value(Table& t, const std::string& names, const std::string& type,
                        ->expected(1)
                        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   if (fixed) t.fixed[o] = o->get_name(false, false);
+  for (const std::string& name : o->get_lnames())
+    t.values["--" + name] = type;
   return o;
 }
 
@@ -305,6 +313,15 @@ std::string nearest_option(const std::string& unknown) {
 Options parse_options(const std::vector<std::string>& args) {
   Table t;
   declare_options(t);
+  // An empty value is refused before CLI11 sees it: given "--out=", it takes the next
+  // argument for the value (`--out= -q` made a run folder named "-q").
+  for (const std::string& arg : args) {
+    if (arg == "--") break;
+    const auto equals = arg.find('=');
+    if (!arg.starts_with("--") || equals == std::string::npos || equals + 1 != arg.size()) continue;
+    const auto option = t.values.find(arg.substr(0, equals));
+    if (option != t.values.end()) throw empty_value(option->first, option->second);
+  }
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 pops from the back
   Options o;
   try {
@@ -323,7 +340,13 @@ Options parse_options(const std::vector<std::string>& args) {
     if (opt->get_positional()) continue;
     const std::size_t k = taken[opt]++;
     const auto& results = opt->results();
-    apply(o, "--" + opt->get_lnames().front(), k < results.size() ? results[k] : std::string());
+    const std::string name = "--" + opt->get_lnames().front();
+    const std::string text = k < results.size() ? results[k] : std::string();
+    // `--out ""`: a value that is no value.
+    if (const auto value = t.values.find(name); value != t.values.end() && text.empty()) {
+      throw empty_value(name, value->second);
+    }
+    apply(o, name, text);
   }
   const std::vector<std::string>& scenes = t.scenes;
   if (o.action == Options::Action::version) return o;
