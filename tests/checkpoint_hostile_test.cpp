@@ -125,8 +125,14 @@ std::vector<Hostile> hostile_corpus() {
       "huge smoothing length", [](Checkpoint& c) { c.smoothing_length = 1e300; }, "spacings");
   field(
       "negative smoothing length", [](Checkpoint& c) { c.smoothing_length = -1.0; }, "positive");
-  field(
-      "long scene name", [](Checkpoint& c) { c.scene_name.assign(5000, 'n'); }, "longer than");
+  {
+    // A name longer than the reader takes, crafted (encode_checkpoint refuses to write one):
+    // the length of a name at the limit raised to 5000, the fields after it read as its rest.
+    Checkpoint c = good;
+    c.scene_name.assign(kCheckpointMaxNameBytes, 'n');
+    raw("long scene name",
+        overwritten(encode_checkpoint(c), at.scene_hash + 8, std::uint64_t{5000}), "longer than");
+  }
   field(
       "no scene name", [](Checkpoint& c) { c.scene_name.clear(); }, "no scene name");
   field(

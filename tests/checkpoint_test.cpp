@@ -169,6 +169,25 @@ TEST(Checkpoint, MalformedFieldsAreRefused) {
             std::string::npos);
 }
 
+// What encode_checkpoint writes, decode_checkpoint reads: each string's bound is the same on
+// both sides (a scene file path of 4097 bytes was written, and refused by --resume); the
+// writer refuses a longer one instead of writing a checkpoint no resume can read.
+TEST(Checkpoint, StringBoundsAreTheSameOnWriteAndRead) {
+  Checkpoint at_limit = sample();
+  at_limit.scene_file = "/" + std::string(kCheckpointMaxPathBytes - 1, 'p');
+  at_limit.scene_name = std::string(kCheckpointMaxNameBytes, 'n');
+  const Checkpoint back = decode_checkpoint(encode_checkpoint(at_limit), "at_limit.bin");
+  EXPECT_EQ(back.scene_file, at_limit.scene_file);
+  EXPECT_EQ(back.scene_name, at_limit.scene_name);
+  for (const auto& lengthen : std::vector<void (*)(Checkpoint&)>{
+           [](Checkpoint& c) { c.scene_file += "p"; }, [](Checkpoint& c) { c.scene_name += "n"; },
+           [](Checkpoint& c) { c.scene_toml.resize(kCheckpointMaxSceneBytes + 1, '#'); }}) {
+    Checkpoint over = at_limit;
+    lengthen(over);
+    EXPECT_THROW((void)encode_checkpoint(over), std::length_error);
+  }
+}
+
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::path(SPH_BINARY_DIR) / "checkpoint_test_out";
   fs::create_directories(dir);

@@ -192,6 +192,39 @@ TEST(SphRender, EmptyOptionValuesAreUsageErrors) {
   EXPECT_TRUE(fs::is_empty(dir)) << "a folder was made";
 }
 
+// The scene file's absolute path is stored in the checkpoint, which reads at most 4096 bytes
+// of it: a longer one is refused when the run starts, before anything is written (it used to
+// run, and write a checkpoint that --resume refused).
+TEST(SphRender, AScenePathTheCheckpointCannotHoldIsRefusedAtStart) {
+  const fs::path top = fresh_dir("long_path");
+  fs::create_directories(top);
+  const fs::path before = fs::current_path();
+  fs::current_path(top);
+  // Relative steps: each chdir names one folder, whatever the absolute length.
+  std::size_t length = top.string().size();
+  const std::string part(200, 'p');
+  while (length + part.size() + 1 < 4096 - 16) {
+    fs::create_directory(part);
+    fs::current_path(part);
+    length += part.size() + 1;
+  }
+  // A last folder that takes the scene file's path 10 bytes past 4096 (the folder's own
+  // path stays under it, so that getcwd works).
+  const std::string file = "a_scene_file_name.toml";
+  const std::string last(4096 + 10 - length - 1 - file.size() - 1, 'q');
+  fs::create_directory(last);
+  fs::current_path(last);
+  std::ofstream(file) << "[time]\nt_end = 0.01\n";
+  const Call r = call({file, "--out", "o", "--steps", "1", "--no-render", "--no-plot", "-q"});
+  const bool made = fs::exists("o");
+  fs::current_path(before);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("4096"), std::string::npos) << r.err;
+  EXPECT_FALSE(made) << "the run started";
+  std::error_code ignored;
+  fs::remove_all(top, ignored);
+}
+
 // A short run in-process, twice in one process (no state survives a call): exit 0, the
 // CSV's header and rows for steps 0..2, run.json completed; the second folder the same.
 TEST(SphRender, ShortRunTwiceInOneProcess) {

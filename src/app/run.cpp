@@ -175,6 +175,21 @@ void Run::check_outputs() const {
 #ifdef SPH_HAVE_RENDER
   if (render_) (void)frame_settings(scene_, 0.0);
 #endif
+  // What the checkpoint stores, --resume reads back: the scene file's absolute path (as
+  // fill_summary_header records it) at most sph::io::kCheckpointMaxPathBytes long. (The
+  // name and the resolved scene are bounded by the scene reader, far below theirs.)
+  if (!checkpoint_) {
+    std::error_code error;
+    const std::string path = fs::absolute(options_.scene_file, error).lexically_normal().string();
+    if (error || path.size() > sph::io::kCheckpointMaxPathBytes) {
+      throw UsageError(where + "the scene file's absolute path is " +
+                       (error ? "unknown (" + error.message() + ")"
+                              : std::to_string(path.size()) + " bytes long") +
+                       ", and a checkpoint stores at most " +
+                       std::to_string(sph::io::kCheckpointMaxPathBytes) +
+                       " bytes of it (for --resume): run it from a shorter path");
+    }
+  }
   if (!scene_.output.video) return;
   const std::string problem = sph::io::output_name_problem(scene_.output.video_name);
   if (!problem.empty()) throw UsageError(where + "output.video_name: " + problem);

@@ -29,10 +29,9 @@ namespace {
 constexpr char kMagic[8] = {'S', 'P', 'H', '2', 'D', 'C', 'K', 'P'};
 constexpr std::uint32_t kByteOrderMarker = 0x01020304;
 
-/// Longest strings a checkpoint may hold (a resolved scene, its name, its file's path).
-constexpr std::uint64_t kMaxSceneBytes = std::uint64_t{16} << 20;
-constexpr std::uint64_t kMaxNameBytes = 4096;
-constexpr std::uint64_t kMaxPathBytes = 4096;
+constexpr std::uint64_t kMaxSceneBytes = kCheckpointMaxSceneBytes;
+constexpr std::uint64_t kMaxNameBytes = kCheckpointMaxNameBytes;
+constexpr std::uint64_t kMaxPathBytes = kCheckpointMaxPathBytes;
 
 /// The payload's writing side of visit_checkpoint().
 class Writer {
@@ -43,7 +42,13 @@ class Writer {
     bytes_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
   void flag(const char* field, const bool& b) { value<std::uint8_t>(field, b ? 1 : 0); }
-  void text(const char* field, const std::string& s, std::uint64_t) {
+  /// Refuses what Reader::text would refuse: nothing is written that cannot be read back.
+  void text(const char* field, const std::string& s, std::uint64_t most) {
+    if (s.size() > most) {
+      throw std::length_error(std::string("checkpoint: ") + field + " is " +
+                              std::to_string(s.size()) + " bytes, more than the " +
+                              std::to_string(most) + " a checkpoint reads back");
+    }
     value<std::uint64_t>(field, s.size());
     bytes_.append(s);
   }

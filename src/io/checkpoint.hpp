@@ -59,6 +59,12 @@ struct RunSettings {
   std::int64_t vtk_every = 0;     ///< --vtk-every [steps], 0 for none
 };
 
+/// The longest strings a checkpoint holds [bytes] (a resolved scene, its name, its file's
+/// path): encode_checkpoint refuses longer ones (std::length_error), decode_checkpoint too.
+inline constexpr std::uint64_t kCheckpointMaxSceneBytes = std::uint64_t{16} << 20;
+inline constexpr std::uint64_t kCheckpointMaxNameBytes = 4096;
+inline constexpr std::uint64_t kCheckpointMaxPathBytes = 4096;
+
 struct Checkpoint {
   std::string scene_toml;  ///< the resolved scene (scene::to_toml), every --set applied
   std::string scene_name;
