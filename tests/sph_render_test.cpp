@@ -192,6 +192,29 @@ TEST(SphRender, EmptyOptionValuesAreUsageErrors) {
   EXPECT_TRUE(fs::is_empty(dir)) << "a folder was made";
 }
 
+// A video FFmpeg cannot encode is refused before the run, at exit 2 naming the keys: the rate
+// is make-video.sh's, output.fps / output.playback (playback default max(1, 3 / t_end)), and
+// libx264 in MP4 takes 1e-4 .. 1e6 frames a second (run.cpp: measured limits). These used to
+// run the whole simulation, then fail in FFmpeg with exit 4.
+TEST(SphRender, VideoRatesFfmpegCannotEncodeAreRefusedBeforeTheRun) {
+  const std::string s = scene("taylor_green");
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--playback", "1e-300"},
+                                                {"--playback", "1e-5"},
+                                                {"--set", "output.fps=1e-300"},
+                                                {"--t-end", "1e-7"},
+                                                {"--playback", "1e6"}}) {
+    SCOPED_TRACE(extra[0] + " " + extra[1]);
+    const fs::path out = fresh_dir("video_rate");
+    std::vector<std::string> args{s, "--out", out.string(), "--video", "--no-plot", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Call r = call(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("output.playback"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("frames a second"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "the run started";
+  }
+}
+
 // The scene file's absolute path is stored in the checkpoint, which reads at most 4096 bytes
 // of it: a longer one is refused when the run starts, before anything is written (it used to
 // run, and write a checkpoint that --resume refused).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <utility>
@@ -73,6 +74,25 @@ void check_memory(const sph::scene::Scene& scene, sph::app::MemoryInputs inputs,
   sph::app::count_particles(inputs, particles);
   const std::string refusal = sph::app::memory_refusal(inputs, sph::app::available_memory());
   if (!refusal.empty()) throw UsageError(scene.source.string() + ": " + refusal);
+}
+
+/// The video frame rates FFmpeg 5.1 (Debian 12) encodes to H.264 in MP4 as make-video.sh
+/// calls it [frames per second of video]. Measured with `ffmpeg -framerate R -i
+/// frame_%06d.png -c:v libx264 -pix_fmt yuv420p ... out.mp4` on 3 and 300 64x64 frames:
+/// R <= 2e-5 fails ("Application provided duration ... is invalid" or "Not yet implemented":
+/// a frame's duration overflows the muxer's 32 bits), 3e-5 works; above about 1.001e6 the
+/// MP4 keeps 1001000/1 whatever R is (1e8 and 2^31 - 1 encode at that rate, a wrong video),
+/// and from 2^32 - 1 (or 1e10) the rate does not parse. Kept inside, with a margin below.
+constexpr double kMinVideoRate = 1e-4;
+constexpr double kMaxVideoRate = 1e6;
+
+/// The frame rate make-video.sh gives FFmpeg for frames at `fps` per unit of simulated time
+/// played at `playback` seconds per unit: its awk's fps / playback printed "%.9g" (sph-render
+/// passes the playback as "%.17g", run.json the fps exactly), as FFmpeg reads that text.
+double video_frame_rate(double fps, double playback) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", fps / playback);
+  return std::strtod(text, nullptr);
 }
 
 /// The scene of a resumed run: the checkpoint's resolved scene (with --t-end, if given), and
@@ -191,6 +211,18 @@ void Run::check_outputs() const {
     }
   }
   if (!scene_.output.video) return;
+  // make-video.sh's rate, refused here rather than by FFmpeg after the whole run.
+  const double rate = video_frame_rate(scene_.output.fps, scene_.output.playback);
+  if (!(rate >= kMinVideoRate && rate <= kMaxVideoRate)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "the video would play at %.9g frames a second (output.fps %.9g / "
+                  "output.playback %.9g), and FFmpeg (libx264, MP4) encodes %g to %g",
+                  rate, scene_.output.fps, scene_.output.playback, kMinVideoRate, kMaxVideoRate);
+    throw UsageError(where + "output.playback: " + text +
+                     "; set output.playback (--playback; its default is max(1, 3 / t_end)) or "
+                     "output.fps");
+  }
   const std::string problem = sph::io::output_name_problem(scene_.output.video_name);
   if (!problem.empty()) throw UsageError(where + "output.video_name: " + problem);
   if (!find_on_path("ffmpeg")) {
