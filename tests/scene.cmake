@@ -9,3 +9,7 @@ add_executable(sph-scene-keys scene_keys_main.cpp)
 target_link_libraries(sph-scene-keys PRIVATE sph_scene sph_warnings)
 add_test(NAME scene_keys_reference_current
          COMMAND sph-scene-keys --check ${PROJECT_SOURCE_DIR}/docs/SCENES.md)
+# The key words of the scene fuzzer's dictionary (scripts/fuzz.sh -dict=tests/fuzz/scene.dict)
+# come from the key table too: this test fails when a key is missing from the file.
+add_test(NAME scene_fuzz_dictionary_current
+         COMMAND sph-scene-keys --check-dict ${PROJECT_SOURCE_DIR}/tests/fuzz/scene.dict)

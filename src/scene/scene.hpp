@@ -123,6 +123,12 @@ sph::Particles make_particles(Scene& scene);
 /// prints it; a test checks the document is current).
 std::string key_reference_markdown();
 
+/// A libFuzzer dictionary (one "entry" a line) of the key table's words: every key's name and
+/// dotted path, its group's table headers ([g], [[g]]), its quoted spellings ("leaf", "g.leaf",
+/// "g".leaf), a "#set path=" override line of scene_fuzz, and the words of each choice key;
+/// tests/fuzz/scene.dict holds it (sph-scene-keys --update-dict, checked by a test).
+std::string fuzz_dictionary();
+
 /// The scene key that fills the SimulationParams member `field` (a sph::ParamError's field,
 /// "fluid.sound_speed"), or "" when no key does ("threads").
 std::string scene_key_of_field(std::string_view field);
