@@ -152,6 +152,102 @@ TEST(SphRender, OptionSpellingsAndOrder) {
   EXPECT_EQ(b.threads, 1024);
 }
 
+// An option that takes a value refuses an empty one, in either spelling (--out= and
+// --out ""), with a usage error naming the option and exit 2: `--out= -q` used to take the
+// next argument, making a run folder named "-q".
+TEST(SphRender, EmptyOptionValuesAreUsageErrors) {
+  const std::string s = scene("taylor_green");
+  for (const std::string option :
+       {"--out", "--set", "--steps", "--t-end", "--threads", "--dump-every", "--color",
+        "--color-range", "--mode", "--playback", "--checkpoint-every", "--vtk-every"}) {
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{s, option + "=", "-q", "--out", "d"},
+          std::vector<std::string>{s, "--out", "d", option + "=", "-q"},
+          std::vector<std::string>{s, "--out", "d", option, "", "-q"}}) {
+      SCOPED_TRACE(args[1] + " " + args[2] + " " + args[3]);
+      try {
+        const auto o = sph::app::parse_options(args);
+        ADD_FAILURE() << "accepted; out = '" << o.out.string() << "'";
+      } catch (const sph::app::UsageError& error) {
+        const std::string message = error.what();
+        EXPECT_NE(message.find("empty"), std::string::npos) << message;
+        EXPECT_NE(message.find(option), std::string::npos) << message;
+      }
+    }
+  }
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--resume=", "-q"}, std::vector<std::string>{"--resume", ""},
+        std::vector<std::string>{s, "-o", "", "-q"}}) {
+    EXPECT_THROW(sph::app::parse_options(args), sph::app::UsageError) << args[0];
+  }
+  // In the command: exit 2, one line, and no folder "-q" (nor any) made.
+  const fs::path dir = fresh_dir("empty_out");
+  fs::create_directories(dir);
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);
+  const Call r = call({s, "--out=", "-q", "--steps", "1", "--no-render", "--no-plot"});
+  fs::current_path(before);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir)) << "a folder was made";
+}
+
+// A video FFmpeg cannot encode is refused before the run, at exit 2 naming the keys: the rate
+// is make-video.sh's, output.fps / output.playback (playback default max(1, 3 / t_end)), and
+// libx264 in MP4 takes 1e-4 .. 1e6 frames a second (run.cpp: measured limits). These used to
+// run the whole simulation, then fail in FFmpeg with exit 4.
+TEST(SphRender, VideoRatesFfmpegCannotEncodeAreRefusedBeforeTheRun) {
+  const std::string s = scene("taylor_green");
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--playback", "1e-300"},
+                                                {"--playback", "1e-5"},
+                                                {"--set", "output.fps=1e-300"},
+                                                {"--t-end", "1e-7"},
+                                                {"--playback", "1e6"}}) {
+    SCOPED_TRACE(extra[0] + " " + extra[1]);
+    const fs::path out = fresh_dir("video_rate");
+    std::vector<std::string> args{s, "--out", out.string(), "--video", "--no-plot", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Call r = call(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("output.playback"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("frames a second"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "the run started";
+  }
+}
+
+// The scene file's absolute path is stored in the checkpoint, which reads at most 4096 bytes
+// of it: a longer one is refused when the run starts, before anything is written (it used to
+// run, and write a checkpoint that --resume refused).
+TEST(SphRender, AScenePathTheCheckpointCannotHoldIsRefusedAtStart) {
+  const fs::path top = fresh_dir("long_path");
+  fs::create_directories(top);
+  const fs::path before = fs::current_path();
+  fs::current_path(top);
+  // Relative steps: each chdir names one folder, whatever the absolute length.
+  std::size_t length = top.string().size();
+  const std::string part(200, 'p');
+  while (length + part.size() + 1 < 4096 - 16) {
+    fs::create_directory(part);
+    fs::current_path(part);
+    length += part.size() + 1;
+  }
+  // A last folder that takes the scene file's path 10 bytes past 4096 (the folder's own
+  // path stays under it, so that getcwd works).
+  const std::string file = "a_scene_file_name.toml";
+  const std::string last(4096 + 10 - length - 1 - file.size() - 1, 'q');
+  fs::create_directory(last);
+  fs::current_path(last);
+  std::ofstream(file) << "[time]\nt_end = 0.01\n";
+  const Call r = call({file, "--out", "o", "--steps", "1", "--no-render", "--no-plot", "-q"});
+  const bool made = fs::exists("o");
+  fs::current_path(before);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("4096"), std::string::npos) << r.err;
+  EXPECT_FALSE(made) << "the run started";
+  std::error_code ignored;
+  fs::remove_all(top, ignored);
+}
+
 // A short run in-process, twice in one process (no state survives a call): exit 0, the
 // CSV's header and rows for steps 0..2, run.json completed; the second folder the same.
 TEST(SphRender, ShortRunTwiceInOneProcess) {

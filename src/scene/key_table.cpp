@@ -456,7 +456,7 @@ Key segments_key() {
   Key key = base("walls.segments", KeyKind::segments, "length",
                  "straight walls [[x0, y0, x1, y1], ...], particles every ~spacing end to end");
   key.default_text = "[]";
-  key.rule = "inside the box along closed axes";
+  key.rule = "at most 1000; inside the box along closed axes";
   key.after_layout = true;
   key.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
     scene.walls.segments = reader.segments("walls.segments");
@@ -794,7 +794,7 @@ std::vector<Key> shifting_keys() {
 }
 
 std::vector<Key> time_keys() {
-  return {
+  std::vector<Key> keys{
       choice(
           "time.integrator", [](auto& s) -> auto& { return s.sim.time.integrator; },
           integrator_choices, "time.integrator",
@@ -817,6 +817,9 @@ std::vector<Key> time_keys() {
           "divergence.max_density_deviation", "-",
           "the run stops as diverged when a density leaves rho0 [1 - d, 1 + d]"),
   };
+  // (sph::kMaxSteps, check_combinations) its step at the acceleration c^2 / h.
+  at(keys, "time.force_factor").rule += "; with adaptive: t_end / (force_factor h / c) <= 1e12";
+  return keys;
 }
 
 std::vector<Key> output_keys() {
@@ -896,7 +899,7 @@ std::vector<Key> output_keys() {
 std::vector<Key> all_keys() {
   Key description = base("description", KeyKind::text, "-", "free text for run.json");
   description.default_text = "\"\"";
-  description.rule = "any";
+  description.rule = "at most 16384 bytes of UTF-8";
   description.read = [](const SceneReader& reader, Scene& scene, const Layout&) {
     scene.description = reader.text("description", "");
   };
@@ -984,8 +987,11 @@ void SceneReader::reject_unknown_keys() const {
   const auto visit = [&](const auto& self, const toml::table& table,
                          const std::string& prefix) -> void {
     for (auto&& [name, node] : table) {
-      const std::string path =
-          prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+      // A segment that is not a bare key ("time.t_end", "", "a b") is shown quoted, as TOML
+      // writes it: no key of the table is quoted, so it is unknown (find() reads segments
+      // split at dots, and would never see it).
+      const std::string segment = key_segment(name.str());
+      const std::string path = prefix.empty() ? segment : prefix + "." + segment;
       if (find_key(path) != nullptr) continue;
       if (is_group(path)) {
         if (const toml::table* sub = node.as_table()) {

@@ -20,6 +20,15 @@
 
 namespace sph::scene::detail {
 
+/// The longest string a key takes [bytes]: a page of description, an expression far longer
+/// than any scene's (the longest shipped one is under 200 bytes). With at most max_segments
+/// wall segments, it keeps the resolved scene (to_toml, which may write a byte as a six-byte
+/// \u escape) under structure.hpp's max_scene_bytes, so that it reads back.
+inline constexpr std::size_t max_text_bytes = 16 * 1024;
+
+/// The most wall segments walls.segments takes.
+inline constexpr std::size_t max_segments = 1000;
+
 /// A name of a choice key and the value it stands for.
 template <class T>
 struct Choice {
@@ -84,6 +93,29 @@ inline std::string_view type_name(const toml::node& node) {
   return "nothing";
 }
 
+/// A key segment as TOML writes it: bare (A-Z a-z 0-9 _ -) as it is, else quoted.
+inline std::string key_segment(std::string_view name) {
+  const bool bare = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+  return bare ? std::string(name) : toml_string(name);
+}
+
+/// The node at a dotted path of bare segments ("fluid.viscosity.alpha"): table by table,
+/// each segment one key, or nullptr. (toml::at_path would also read "[n]" as an index.)
+inline const toml::node* node_at(const toml::table& root, std::string_view path) {
+  const toml::table* table = &root;
+  for (;;) {
+    const auto dot = path.find('.');
+    const toml::node* node = table->get(path.substr(0, dot));
+    if (node == nullptr || dot == std::string_view::npos) return node;
+    table = node->as_table();
+    if (table == nullptr) return nullptr;
+    path.remove_prefix(dot + 1);
+  }
+}
+
 inline std::string position_text(const std::string& file, const toml::source_position& position) {
   return file + ":" + std::to_string(position.line) + ":" + std::to_string(position.column);
 }
@@ -100,11 +132,9 @@ class SceneReader {
         overrides_(std::move(overrides)) {}
 
   /// The node at a dotted path, or nullptr.
-  const toml::node* find(std::string_view key) const { return root_.at_path(key).node(); }
+  const toml::node* find(std::string_view key) const { return node_at(root_, key); }
   /// The node the file itself wrote at a dotted path (no override), or nullptr.
-  const toml::node* find_in_file(std::string_view key) const {
-    return file_root_.at_path(key).node();
-  }
+  const toml::node* find_in_file(std::string_view key) const { return node_at(file_root_, key); }
 
   /// Where an error about `key` points: the override that set it, else `region` or the
   /// key's node, else the nearest enclosing table written in the file, else the file.
@@ -168,18 +198,32 @@ class SceneReader {
     fail(key, "expected a boolean (true or false), got " + std::string(type_name(*node)));
   }
 
+  /// A string of valid UTF-8, at most max_text_bytes long (run.json is JSON, and a
+  /// checkpoint's resolved scene must read back).
   std::string text(std::string_view key, std::string fallback) const {
     const toml::node* node = find(key);
     if (node == nullptr) return fallback;
-    if (const auto* value = node->as_string()) return value->get();
+    if (const auto* value = node->as_string()) return checked_text(key, value->get());
     fail(key, "expected a string, got " + std::string(type_name(*node)));
   }
 
-  /// An expression: a string, or a number (taken as its text).
+  /// The bounds of text(): valid UTF-8, at most max_text_bytes.
+  const std::string& checked_text(std::string_view key, const std::string& value) const {
+    if (value.size() > max_text_bytes) {
+      fail(key, "is " + std::to_string(value.size()) + " bytes long, more than " +
+                    std::to_string(max_text_bytes));
+    }
+    if (const auto at = invalid_utf8_at(value)) {
+      fail(key, "is not valid UTF-8 (byte " + std::to_string(*at) + ")");
+    }
+    return value;
+  }
+
+  /// An expression: a string (bounded as text()), or a number (taken as its text).
   std::string expression(std::string_view key, std::string fallback) const {
     const toml::node* node = find(key);
     if (node == nullptr) return fallback;
-    if (const auto* value = node->as_string()) return value->get();
+    if (const auto* value = node->as_string()) return checked_text(key, value->get());
     if (const auto* value = node->as_integer()) return std::to_string(value->get());
     if (const auto* value = node->as_floating_point()) return number_text(value->get());
     fail(key, "expected an expression (a string), got " + std::string(type_name(*node)));
@@ -236,6 +280,10 @@ class SceneReader {
     const toml::array* array = node->as_array();
     const std::string expected = "expected an array of [x0, y0, x1, y1] arrays, got ";
     if (array == nullptr) fail(key, expected + std::string(type_name(*node)));
+    if (array->size() > max_segments) {
+      fail(key,
+           std::to_string(array->size()) + " segments, more than " + std::to_string(max_segments));
+    }
     std::vector<WallSegment> out;
     for (const toml::node& element : *array) {
       const toml::array* four = element.as_array();
