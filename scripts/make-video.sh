@@ -127,9 +127,10 @@ out="$out_dir/$out_name"
 # written through a link; it is removed on failure or a signal. FFmpeg runs in the
 # background so that a SIGINT or SIGTERM sent to this script (sph-render passes its own on)
 # is handled at once: FFmpeg is stopped and waited for.
-tmp=$(mktemp -p "$out_dir" ".partial-XXXXXXXX.mp4") || die "cannot create a temporary in $out_dir"
+# The traps come first, and the cleanup removes this script's temporaries by its pid, so a
+# signal that comes while mktemp runs leaves none either.
 ffmpeg_pid=""
-cleanup() { rm -f -- "$tmp"; }
+cleanup() { rm -f -- "$out_dir"/.partial-$$-*.mp4; }
 on_signal() {
   if [ -n "$ffmpeg_pid" ]; then kill -TERM "$ffmpeg_pid" 2>/dev/null || true; wait "$ffmpeg_pid" 2>/dev/null || true; fi
   cleanup
@@ -138,6 +139,7 @@ on_signal() {
 trap cleanup EXIT
 trap 'on_signal 130' INT
 trap 'on_signal 143' TERM
+tmp=$(mktemp -p "$out_dir" ".partial-$$-XXXXXXXX.mp4") || die "cannot create a temporary in $out_dir"
 
 # libx264 with yuv420p needs even sizes: the scale filter rounds down to even. The input
 # pattern is relative to the frames' folder, which FFmpeg runs in.
