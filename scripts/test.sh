@@ -6,8 +6,9 @@
 # scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 to 30 minutes on 2 cores (19 min
 # 40 s on a fresh clone on an Intel Xeon; 28.7 min on a fresh clone on an AMD EPYC, Zen 5,
 # 2026-12-24: release build 281 s, its tests 106 s, validation 43 s, benchmarks 5 s, sanitized
-# build 744 s (of which its pair_sweeps_baseline.cpp alone takes about 6 minutes), its tests
-# 262 s, fuzzing 282 s).
+# build 744 s, its tests 262 s, fuzzing 282 s; the sanitized build's pair_sweeps_baseline.cpp
+# took 327 CPU seconds of it, 86 since its UBSan pointer checks are left out: see
+# src/sph/CMakeLists.txt).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,12 +41,16 @@ BUILD_DIR=build bench/performance.sh --quick
 # minutes over those two files, and the baseline copy, which these tests run instead, makes
 # the same blocks of four over the same addresses (as two SSE2 halves), so the sanitizers
 # see the same loads and stores but the AVX-512 copy's two-block calls; the release run
-# checks both copies' bits against the baseline's on a CPU that has them.
+# checks both copies' bits against the baseline's on a CPU that has them. Less, too, the
+# two tests that plant every kind of link under every name of a run folder (81 runs of
+# sph-render each, refused before a step): the checks they drive are those of the
+# RunFolder tests and of the other RunFolderProcess tests, which run here.
 phase sanitized build
 BUILD_DIR=build-sanitize scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=ON \
   -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=OFF -DSPH_AVX512=OFF -DSPH_AVX2=OFF
 phase sanitized tests
-(cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900 -E '^reference_egl[.]shear_layer-')
+(cd build-sanitize && ctest --output-on-failure -j "$JOBS" --timeout 900 \
+  -E '^reference_egl[.]shear_layer-|^RunFolderProcess[.]PlantedEntries')
 
 phase fuzzing
 scripts/fuzz.sh "${FUZZ_SECONDS:-60}"

@@ -29,14 +29,20 @@ endif()
 # AVX2 or AVX-512 copies that the linker may use for everyone; tests/check_isa_object.sh
 # checks). -ffp-contract=off in every copy: no fused multiply-add, so all give the same bits.
 set_source_files_properties(pair_sweeps_baseline.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-# Under AddressSanitizer, its use-after-scope instrumentation of the sweeps' many inlined
-# block temporaries made GCC 12 take about 6 minutes per sweep file (13 s without the
-# sanitizers); without it, 24 s. The sweeps keep every other AddressSanitizer check (their
-# loads and stores, the heap) and UndefinedBehaviorSanitizer's; their locals are values.
+# Under the sanitizers the sweep files keep AddressSanitizer's checks of every load and
+# store and of the heap, and UndefinedBehaviorSanitizer's arithmetic checks (signed
+# overflow, shifts, division, bounds, bool and enum values, unreachable code). Left out
+# there: ASan's use-after-scope instrumentation of the sweeps' many inlined block
+# temporaries (their locals are values), and UBSan's pointer checks (alignment, null,
+# pointer-overflow, object-size, vptr, nonnull-attribute, returns-nonnull-attribute), which
+# ASan's checks of the same accesses subsume for the plain double arrays the sweeps read;
+# together they made GCC 12 compile the baseline copy at -O2 about four times slower.
 # -O2: the sanitized suite spends its time here (the rest of that build is at -O1).
 set(sph_sweep_sanitize_options "")
 if(SPH_SANITIZE)
-  set(sph_sweep_sanitize_options -O2 -fno-sanitize-address-use-after-scope)
+  set(sph_sweep_sanitize_options
+      -O2 -fno-sanitize-address-use-after-scope
+      -fno-sanitize=alignment,null,pointer-overflow,object-size,vptr,nonnull-attribute,returns-nonnull-attribute)
   set_property(SOURCE pair_sweeps_baseline.cpp APPEND PROPERTY COMPILE_OPTIONS
                ${sph_sweep_sanitize_options})
 endif()
