@@ -36,10 +36,11 @@ set_source_files_properties(pair_sweeps_baseline.cpp PROPERTIES COMPILE_OPTIONS 
 # temporaries (their locals are values), and UBSan's pointer checks (alignment, null,
 # pointer-overflow, object-size, vptr, nonnull-attribute, returns-nonnull-attribute), which
 # ASan's checks of the same accesses subsume for the plain double arrays the sweeps read;
-# together they made GCC 12 compile the baseline copy at -O2 about four times slower.
+# together they made GCC 12 compile the baseline copy at -O2 about four times slower, and
+# clang's fuzz build (scripts/fuzz.sh, whose fuzzers read scenes and checkpoints) twice.
 # -O2: the sanitized suite spends its time here (the rest of that build is at -O1).
 set(sph_sweep_sanitize_options "")
-if(SPH_SANITIZE)
+if(SPH_SANITIZE OR SPH_BUILD_FUZZ)
   set(sph_sweep_sanitize_options
       -O2 -fno-sanitize-address-use-after-scope
       -fno-sanitize=alignment,null,pointer-overflow,object-size,vptr,nonnull-attribute,returns-nonnull-attribute)
