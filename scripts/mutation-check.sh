@@ -4,12 +4,17 @@
 # the tests that must catch it. Prints which mutations survive (their tests all pass) and
 # exits 1 if any does; exits 2, loudly, if a mutation's original text is not in its file
 # (the code moved: update the list), or if the tests fail on the unmutated copy.
-# The working tree is never modified. Slow (a rebuild per mutation): not part of the tests.
+# The working tree is never modified. Slow (a rebuild per mutation): not part of the tests,
+# but for --names-only, which scripts/test.sh runs so that a list the code moved away from
+# is noticed.
 #
-# Usage: scripts/mutation-check.sh [--quick] [--list FILE] [--only NAME]
-#   --quick      only the mutations the list marks "quick" (a few)
-#   --list FILE  another mutation list (default scripts/mutations.txt)
-#   --only NAME  only the named mutation
+# Usage: scripts/mutation-check.sh [--quick] [--names-only] [--list FILE] [--only NAME]
+#   --quick       only the mutations the list marks "quick" (a few)
+#   --names-only  no copy, no build: only check that every entry's original text is in its
+#                 file of the working tree (exactly once, or at its occurrence); a second or
+#                 so, exits 2 where one is not (scripts/test.sh runs this)
+#   --list FILE   another mutation list (default scripts/mutations.txt)
+#   --only NAME   only the named mutation
 # The copy builds with warnings allowed (a mutation may leave a variable unused).
 # Environment: MUTATION_DIR (scratch folder, default $TMPDIR/sph-mutation-$USER; the
 # build inside it is reused by later runs), JOBS (build jobs, default nproc).
@@ -17,50 +22,23 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 list=$root/scripts/mutations.txt
 quick=0
+names_only=0
 only=
 while [[ $# -gt 0 ]]; do
   case $1 in
     --quick) quick=1 ;;
+    --names-only) names_only=1 ;;
     --list) list=$2; shift ;;
     --only) only=$2; shift ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "mutation-check: unknown argument '$1'" >&2; exit 2 ;;
   esac
   shift
 done
-scratch=${MUTATION_DIR:-${TMPDIR:-/tmp}/sph-mutation-${USER:-$(id -un)}}
-jobs=${JOBS:-$(nproc)}
-tree=$scratch/tree
-build=$scratch/build
-
-# The scratch copy: the working tree's tracked and untracked, not ignored, files. A file is
-# rewritten only where its content differs (so it gets a new time stamp and is rebuilt,
-# while the reused build keeps the rest); files no longer in the tree are removed.
-mkdir -p "$tree" "$build"
-(cd "$root" && git ls-files -z -co --exclude-standard) | python3 -c '
-import os, shutil, sys
-root, tree = sys.argv[1], sys.argv[2]
-wanted = {f for f in sys.stdin.read().split("\0") if f and os.path.isfile(os.path.join(root, f))}
-for f in wanted:
-    src, dst = os.path.join(root, f), os.path.join(tree, f)
-    with open(src, "rb") as a:
-        data = a.read()
-    if os.path.isfile(dst):
-        with open(dst, "rb") as b:
-            if b.read() == data:
-                continue
-    os.makedirs(os.path.dirname(dst), exist_ok=True)
-    shutil.copyfile(src, dst)
-    shutil.copymode(src, dst)
-for folder, _, files in os.walk(tree):
-    for name in files:
-        path = os.path.join(folder, name)
-        if os.path.relpath(path, tree) not in wanted:
-            os.remove(path)
-' "$root" "$tree"
-
-# Parse and check the whole list before building anything: a text not found is an error.
-python3 - "$list" "$tree" "$quick" "$only" > "$scratch/plan.txt" <<'EOF'
+# Parses and checks the whole list against the files under TREE before anything is built:
+# a text not found is an error (exit 2). Prints the plan (targets, then one mutation a line).
+plan() {  # TREE
+  python3 - "$list" "$1" "$quick" "$only" <<'EOF'
 import sys
 path, tree, quick, only = sys.argv[1], sys.argv[2], sys.argv[3] == "1", sys.argv[4]
 targets, quick_names, mutations, errors = [], set(), [], []
@@ -113,6 +91,47 @@ for m in mutations:
         continue
     print("\t".join(str(f) for f in m))
 EOF
+}
+
+# --names-only: the list against the working tree itself, nothing copied or built.
+if [[ $names_only -eq 1 ]]; then
+  count=$(plan "$root" | tail -n +2 | wc -l)
+  echo "mutation-check: all ${count} mutations name text that is in their files"
+  exit 0
+fi
+
+scratch=${MUTATION_DIR:-${TMPDIR:-/tmp}/sph-mutation-${USER:-$(id -un)}}
+jobs=${JOBS:-$(nproc)}
+tree=$scratch/tree
+build=$scratch/build
+
+# The scratch copy: the working tree's tracked and untracked, not ignored, files. A file is
+# rewritten only where its content differs (so it gets a new time stamp and is rebuilt,
+# while the reused build keeps the rest); files no longer in the tree are removed.
+mkdir -p "$tree" "$build"
+(cd "$root" && git ls-files -z -co --exclude-standard) | python3 -c '
+import os, shutil, sys
+root, tree = sys.argv[1], sys.argv[2]
+wanted = {f for f in sys.stdin.read().split("\0") if f and os.path.isfile(os.path.join(root, f))}
+for f in wanted:
+    src, dst = os.path.join(root, f), os.path.join(tree, f)
+    with open(src, "rb") as a:
+        data = a.read()
+    if os.path.isfile(dst):
+        with open(dst, "rb") as b:
+            if b.read() == data:
+                continue
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    shutil.copyfile(src, dst)
+    shutil.copymode(src, dst)
+for folder, _, files in os.walk(tree):
+    for name in files:
+        path = os.path.join(folder, name)
+        if os.path.relpath(path, tree) not in wanted:
+            os.remove(path)
+' "$root" "$tree"
+
+plan "$tree" > "$scratch/plan.txt"
 read -r _ targets < <(head -1 "$scratch/plan.txt")
 
 # Replaces occurrence N of ORIGINAL in FILE by REPLACEMENT (fields as in the plan).

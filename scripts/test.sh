@@ -17,6 +17,9 @@ phase() { echo "test.sh: ${SECONDS} s: $*"; }
 phase install
 scripts/install-deps.sh
 scripts/check-format.sh
+# The mutation list still names text that is in the code (a second; no build: the full
+# check, scripts/mutation-check.sh, rebuilds per mutation and stays out of this command).
+scripts/mutation-check.sh --names-only
 phase release build
 scripts/build.sh -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=ON
 phase release tests
