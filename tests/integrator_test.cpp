@@ -108,5 +108,37 @@ TEST(Integrator, ForceCriterionAndViolations) {
   EXPECT_EQ(fixed.steps_with_violations(), 1);
 }
 
+// Where the force criterion binds, the adaptive step is that bound, not merely below it:
+// dt = force_factor sqrt(h / max_i |a_i|) (S-25). A lattice at rest in a periodic box under
+// a body force g along x falls freely: by symmetry the pressure forces cancel, so every
+// |a_i| = |g| (to round-off) and the bound is 0.25 sqrt(h / g). Both sides of h / |a| = 1
+// (4 and 1/4), where sqrt(h / |a|) and h / |a| differ by a factor of 2 either way, with the
+// Courant step cfl h / c (1.5 here, c = 0.01) far above the bound. Tolerance 1e-12 relative:
+// the bound is one square root of the particles' largest |a|, recomputed here the same way.
+TEST(Integrator, AdaptiveStepEqualsTheForceBoundWhereItBinds) {
+  for (const double h_over_a : {4.0, 0.25}) {
+    testing::State s = testing::lattice_state(1.0, 1.0, 0.05, testing::at_rest);
+    const double h = s.params.smoothing_length;
+    s.params.fluid.sound_speed = 0.01;  // Courant step 0.25 h / c = 25 h: never the binding one
+    s.params.fluid.gravity_x = h / h_over_a;
+    s.params.time.adaptive = true;
+    s.params.time.t_end = 100.0;
+    Simulation sim(s.params, s.particles);
+    for (int k = 0; k < 3; ++k) {
+      double max_a = 0.0;
+      const Particles& p = sim.particles();
+      for (std::size_t i = 0; i < p.size(); ++i)
+        max_a = std::max(max_a, std::hypot(p.ax[i], p.ay[i]));
+      ASSERT_NEAR(max_a, s.params.fluid.gravity_x, 1e-9 * s.params.fluid.gravity_x);
+      const double bound = 0.25 * std::sqrt(h / max_a);
+      ASSERT_LT(bound, 0.5 * 0.25 * h / s.params.fluid.sound_speed);  // the force bound binds
+      EXPECT_NEAR(sim.next_dt(), bound, 1e-12 * bound) << "h/|a| = " << h_over_a;
+      ASSERT_EQ(sim.step(), StepStatus::ok);
+      EXPECT_NEAR(sim.last_dt(), bound, 1e-12 * bound) << "h/|a| = " << h_over_a;
+      EXPECT_EQ(sim.last_force_violations(), 0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sph
