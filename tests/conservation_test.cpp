@@ -6,6 +6,8 @@
 
 #include "core_fixtures.hpp"
 #include "sph/conservation.hpp"
+#include "sph/diagnostics.hpp"
+#include "sph/lattice.hpp"
 
 namespace sph {
 namespace {
@@ -143,6 +145,126 @@ TEST(Conservation, LeapfrogConservesTotalEnergy) {
     EXPECT_GE(laminar.min_heating, 0.0) << label;  // every pair loses energy: K |v_ij|^2 <= 0
     EXPECT_LT(laminar.max_drift, 0.2 * laminar.dissipated) << label;
   }
+}
+
+// Every column of measure() (diagnostics.hpp, METHOD.md "Energy") against its definition
+// summed here particle by particle: 10,000 particles (three of measure()'s blocks of 4096)
+// with unrelated values per field and every 7th a wall, which no column may read. u(rho) is
+// (S-15)'s (c^2 / gamma) ln(rho / rho0), written out here; the gravity potential -m g . r.
+// Tolerance 1e-12 of each sum's own scale (sum of |terms|): the two sides add the same
+// 8,571 terms in different orders, a few ulp per term at most.
+TEST(Diagnostics, EveryColumnIsItsSumOverTheFluidParticles) {
+  const std::size_t n = 10000;
+  Particles p;
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i);
+    p.x[i] = 0.5 + 0.4 * std::sin(1.3 * t);
+    p.y[i] = 0.5 + 0.4 * std::cos(0.7 * t + 0.2);
+    p.vx[i] = 0.3 * std::sin(0.37 * t) + 0.1;  // P_x and P_y of different signs and sizes
+    p.vy[i] = -0.8 * std::cos(0.91 * t) - 0.4;
+    p.mass[i] = 1e-4 * (1.0 + 0.5 * std::sin(2.1 * t));
+    p.density[i] = 1.0 + 0.05 * std::sin(0.23 * t) + 0.01 * std::cos(5.0 * t);
+    p.kind[i] = i % 7 == 3 ? ParticleKind::wall : ParticleKind::fluid;
+    if (p.kind[i] == ParticleKind::wall) {  // values no column may see
+      p.vx[i] = p.vy[i] = 50.0;
+      p.density[i] = 7.0;
+    }
+  }
+  FluidParams fluid;
+  fluid.sound_speed = 3.0;
+  fluid.gamma = 1.5;
+  fluid.gravity_x = 0.7;
+  fluid.gravity_y = -2.0;
+  Diagnostics d;
+  d.dissipated_energy = 0.125;
+  d.wall_energy = 0.0625;
+  measure(p, fluid, d, 2);
+  double ke = 0, ie = 0, px = 0, py = 0, grav = 0, rho_sum = 0, count = 0;
+  double ke_scale = 0, ie_scale = 0, px_scale = 0, py_scale = 0, grav_scale = 0;
+  double rho_min = 1e300, rho_max = -1e300, fastest = 0;
+  const double c2_over_gamma = fluid.sound_speed * fluid.sound_speed / fluid.gamma;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::fluid) continue;
+    const double m = p.mass[i], speed = std::hypot(p.vx[i], p.vy[i]);
+    const double u = c2_over_gamma * std::log(p.density[i] / fluid.rest_density);
+    const double phi = -(fluid.gravity_x * p.x[i] + fluid.gravity_y * p.y[i]);
+    ke += 0.5 * m * speed * speed;
+    ie += m * u;
+    px += m * p.vx[i];
+    py += m * p.vy[i];
+    grav += m * phi;
+    ke_scale += 0.5 * m * speed * speed;
+    ie_scale += std::abs(m * u);
+    px_scale += std::abs(m * p.vx[i]);
+    py_scale += std::abs(m * p.vy[i]);
+    grav_scale += std::abs(m * phi);
+    rho_sum += p.density[i];
+    rho_min = std::min(rho_min, p.density[i]);
+    rho_max = std::max(rho_max, p.density[i]);
+    fastest = std::max(fastest, speed);
+    ++count;
+  }
+  const double tol = 1e-12;
+  EXPECT_NEAR(d.kinetic_energy, ke, tol * ke_scale);
+  EXPECT_NEAR(d.internal_energy, ie, tol * ie_scale);
+  EXPECT_NEAR(d.momentum_x, px, tol * px_scale);
+  EXPECT_NEAR(d.momentum_y, py, tol * py_scale);
+  EXPECT_NEAR(d.gravity_energy, grav, tol * grav_scale);
+  EXPECT_NEAR(d.total_energy, ke + ie + 0.125 + 0.0625 + grav,
+              tol * (ke_scale + ie_scale + grav_scale + 1.0));
+  EXPECT_EQ(d.density_min, rho_min);  // a min and a max are exact in any order
+  EXPECT_EQ(d.density_max, rho_max);
+  EXPECT_NEAR(d.density_mean, rho_sum / count, tol * rho_max);
+  EXPECT_NEAR(d.max_speed, fastest, tol * fastest);  // the root of the largest square
+  // The columns are not trivially alike: P_x and P_y differ in sign (a swapped sum shows).
+  ASSERT_GT(px, 0.01 * px_scale);
+  ASSERT_LT(py, -0.01 * py_scale);
+}
+
+// A column of fluid falling freely (a block at rest in a closed box without walls, g along
+// -y; Tait's EOS, whose tension at the free surface holds the block together): the pair
+// forces are antisymmetric, so the only impulse is gravity's, P_y(t) = -M g t and P_x = 0,
+// and the centre of mass falls as y0 - g t^2 / 2 (leapfrog integrates a constant force
+// exactly), so the gravity energy M g y_cm drops by M g^2 t^2 / 2 (METHOD.md "Momentum",
+// "Energy"). 40 steps to t = 0.02, the block's fall (2e-4) far from the box's floor.
+// Tolerances: 1e-12 of M g t for the momenta (the pair forces cancel to round-off: 1e-13 of
+// sum m |v| in MomentumToRoundOffForEveryIntegrator) and 1e-9 of the energy's change (a
+// difference of two sums of size M g y_cm, 1e3 times larger, each exact to a few ulp).
+TEST(Diagnostics, FreeFallMomentumIsTheImpulseOfGravity) {
+  SimulationParams params;
+  params.domain = Domain{1.0, 1.0, false, false};
+  params.fluid.eos = EquationOfState::tait;
+  params.fluid.gamma = 7.0;
+  params.fluid.sound_speed = 1.0;
+  params.divergence.max_density_deviation = 0.9;  // the block's corners sum to ~0.3 rho0
+  const double g = 1.0;
+  params.fluid.gravity_y = -g;
+  params.time.t_end = 0.02;
+  LatticeParams lp;
+  lp.spacing = 0.04;
+  lp.h_over_dx = 1.3;
+  Particles particles = build_lattice(
+      params, lp, [](double x, double y) { return x > 0.3 && x < 0.7 && y > 0.3 && y < 0.7; },
+      testing::at_rest);
+  params.time.cfl = 0.02 / 40 * params.fluid.sound_speed / params.smoothing_length;
+  Simulation sim(params, particles);
+  double mass = 0.0, y_cm = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    mass += particles.mass[i];
+    y_cm += particles.mass[i] * particles.y[i];
+  }
+  y_cm /= mass;
+  const Diagnostics start = sim.diagnostics();
+  EXPECT_NEAR(start.gravity_energy, mass * g * y_cm, 1e-12 * mass * g);
+  ASSERT_TRUE(testing::run_to_end(sim)) << sim.divergence_reason();
+  EXPECT_EQ(sim.step_count(), 40);
+  const Diagnostics end = sim.diagnostics();
+  const double t = sim.time();
+  EXPECT_NEAR(end.momentum_y, -mass * g * t, 1e-12 * mass * g * t);
+  EXPECT_NEAR(end.momentum_x, 0.0, 1e-12 * mass * g * t);
+  const double fall = 0.5 * mass * g * g * t * t;
+  EXPECT_NEAR(end.gravity_energy - start.gravity_energy, -fall, 1e-9 * fall);
 }
 
 }  // namespace
