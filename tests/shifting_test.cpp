@@ -305,6 +305,58 @@ TEST(Shifting, TaylorCorrectionReproducesALinearFieldExactly) {
   EXPECT_EQ(t.particles.vx, vx);
 }
 
+/// The shifts dr_i of one shift of a jittered hex lattice (jitter 0.05 dx) moving
+/// uniformly at speed `speed` along x, at time step `dt`, in the grid's order (the same
+/// arrangement and order for every speed).
+std::vector<std::array<double, 2>> shifts_at_speed(double speed, double dt) {
+  testing::State s = testing::lattice_state(
+      1.0, 1.0, 0.04,
+      [speed](double, double) {
+        return std::array<double, 2>{speed, 0.0};
+      },
+      0.05, Lattice::hex, 1.5);
+  NeighborGrid grid(s.params.domain, 2.0 * s.params.smoothing_length);
+  prepare(s, grid);
+  ParticleShifter shifter(sun_2017(), s.params.smoothing_length, s.params.fluid.rest_density, 1);
+  shifter.apply(s.particles, s.particles.size(), grid, dt);
+  std::vector<std::array<double, 2>> dr(s.particles.size());
+  for (std::size_t i = 0; i < dr.size(); ++i)
+    dr[i] = {shifter.shift_x()[i], shifter.shift_y()[i]};
+  return dr;
+}
+
+// The shift's magnitude is D = A h U dt (Sun et al. 2017 eq. 7, CFL Ma (2h)^2 with
+// CFL Ma = U dt / h; shifting.hpp): linear in the flow's speed U. At U = 0.1, 1 and 10 on
+// the same arrangement: at a fixed dt every dr_i is U times U = 1's, and at a fixed U dt
+// (dt = dt_1 / U) it is U = 1's own. dt_1 is a tenth of the Courant step of c = 10, so that
+// no shift reaches the cap max_shift h (checked: the largest below half of it, where dr
+// would no longer be linear in D). Tolerance 1e-12 of the largest shift: D is one product
+// with U = sqrt(max |v|^2), the sums are the same bits at every speed.
+TEST(Shifting, MagnitudeIsLinearInTheFlowSpeed) {
+  const double h = 1.5 * 0.04, dt1 = 0.1 * 0.25 * h / 10.0;
+  const std::vector<std::array<double, 2>> unit = shifts_at_speed(1.0, dt1);
+  double largest = 0.0;
+  for (const auto& d : unit)
+    largest = std::max(largest, std::hypot(d[0], d[1]));
+  ASSERT_GT(largest, 1e-4 * h);  // the jitter gives shifts to compare
+  for (const double speed : {0.1, 1.0, 10.0}) {
+    const std::vector<std::array<double, 2>> fixed_dt = shifts_at_speed(speed, dt1);
+    const std::vector<std::array<double, 2>> fixed_u_dt = shifts_at_speed(speed, dt1 / speed);
+    ASSERT_EQ(fixed_dt.size(), unit.size());
+    double worst_dt = 0.0, worst_u_dt = 0.0, biggest = 0.0;
+    for (std::size_t i = 0; i < unit.size(); ++i) {
+      worst_dt = std::max(worst_dt, std::hypot(fixed_dt[i][0] - speed * unit[i][0],
+                                               fixed_dt[i][1] - speed * unit[i][1]));
+      worst_u_dt = std::max(
+          worst_u_dt, std::hypot(fixed_u_dt[i][0] - unit[i][0], fixed_u_dt[i][1] - unit[i][1]));
+      biggest = std::max(biggest, std::hypot(fixed_dt[i][0], fixed_dt[i][1]));
+    }
+    ASSERT_LT(biggest, 0.5 * 0.1 * h) << "U = " << speed;  // below the cap: linear in D
+    EXPECT_LT(worst_dt, 1e-12 * speed * largest) << "U = " << speed << " at a fixed dt";
+    EXPECT_LT(worst_u_dt, 1e-12 * largest) << "U = " << speed << " at a fixed U dt";
+  }
+}
+
 /// A jittered Taylor-Green vortex (hex, h/dx = 2, jitter 0.05 dx, the background pressure
 /// subtracted: taylor_green_shifted.toml's settings) at spacing `spacing`, with or without
 /// shifting (A = 3).
