@@ -255,6 +255,53 @@ TEST(GeneralisedWalls, HydrostaticTankHoldsItsPressureWithoutAGap) {
               100 * error, 100 * fastest / std::sqrt(g * H));
 }
 
+// The walls' pressure continues the hydrostatic column into them: Adami et al. (2012) eq.
+// 27's body-force term g . sum_f rho_f (r_w - r_f) W_wf adds, to the Shepard average of the
+// fluid's pressures, the weight of the column between each wall particle and the fluid
+// around it, so that p_w = rho0 g d_w (METHOD-NEXT.md "Generalised wall boundary"). Then a
+// tank started hydrostatic (hydrostatic.toml at dx = 5 mm, continuity density p = rho0 g d)
+// is in balance from its first evaluation: every fluid particle deeper than the kernel's
+// support 2h below the free surface has -grad p / rho + g = 0, to 3 % of g (measured 0.59 %,
+// the walls' Shepard sums and the lattice's kernel moment; without the term the rows next
+// to the floor accelerate at up to 56 % of g). With g turned toward the left wall (the tank
+// filled to x < 0.1 from floor to lid) its x component does the same (measured 0.59 %).
+TEST(GeneralisedWalls, WallPressureCarriesTheHydrostaticColumn) {
+  struct Case {
+    std::vector<std::string> overrides;
+    double gx, gy;
+  };
+  const double g = 9.81, h = 2.0 * 0.005;
+  for (const Case& c : {Case{{"particles.spacing=0.005"}, 0.0, -g},
+                        Case{{"particles.spacing=0.005", "fluid.gravity=[-9.81, 0.0]",
+                              "particles.fill=\"x < 0.1\""},
+                             -g,
+                             0.0}}) {
+    SceneRun run = start(scene_path("hydrostatic"), c.overrides);
+    const Particles& p = run.sim->particles();
+    // Height against g, and the free surface dx/2 above the highest particle.
+    auto height = [&](std::size_t i) { return -(c.gx * p.x[i] + c.gy * p.y[i]) / g; };
+    double top = -1e300;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == ParticleKind::fluid) top = std::max(top, height(i));
+    const double surface = top + 0.5 * 0.005;
+    double worst = 0.0;
+    int checked = 0, near_floor = 0;
+    double floor_height = 1e300;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == ParticleKind::fluid) floor_height = std::min(floor_height, height(i));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != ParticleKind::fluid || surface - height(i) < 2.0 * h) continue;
+      worst = std::max(worst, std::hypot(p.ax[i], p.ay[i]));
+      ++checked;
+      if (height(i) - floor_height < 2.0 * h) ++near_floor;
+    }
+    EXPECT_GT(near_floor, 80);  // 4 rows (2h) of 40 or 24 particles
+    EXPECT_LT(worst, 0.03 * g) << "g = (" << c.gx << ", " << c.gy << ")";
+    std::printf("tank, g = (%.2f, %.2f): %d particles, largest |a| %.3f %% of g\n", c.gx, c.gy,
+                checked, 100 * worst / g);
+  }
+}
+
 /// The exact transient of Poiseuille flow from rest (Morris, Fox & Zhu 1997 eq. 26, y from
 /// the bottom wall, channel width L, body force F, viscosity nu).
 double poiseuille(double y, double t, double F, double nu, double L) {
