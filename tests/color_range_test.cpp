@@ -243,5 +243,113 @@ TEST(AutoColorRange, FlowScalesFromGravityAndTheInitialSpeed) {
   EXPECT_EQ(si_unit(Quantity::id), "");
 }
 
+// ---------------------------------------------------------------------------------------------
+// Every range rule on values skewed to each side: a rule that reads one end only shows on
+// the other (vorticity from -3 to 1 once got [-2, 2], a quarter of its values saturated).
+
+/// The share of `values` outside [range.first, range.second].
+double saturated(const std::vector<double>& values, std::pair<double, double> range) {
+  double out = 0.0;
+  for (const double v : values)
+    out += v < range.first || v > range.second ? 1.0 : 0.0;
+  return out / static_cast<double>(values.size());
+}
+
+std::vector<double> mirrored(std::vector<double> values, double about = 0.0) {
+  for (double& v : values)
+    v = 2.0 * about - v;
+  return values;
+}
+
+// Diverging density about rho0: the half width is the larger excursion, whichever side it
+// is on. Skewed high, [0.9990, 1.0123] gives 1 -/+ 0.013; skewed low, 990 .. 1002 about
+// 1000 gives 1000 -/+ 10 (not 1000 -/+ 2, which saturated 40 % of a linear profile).
+// Tolerance 1e-12: the ends are two-digit roundings, exact to a few ulp.
+TEST(RoundedColorRange, DivergingDensityTakesTheLargerExcursionOnEitherSide) {
+  const auto high = rounded_color_range(Quantity::density, true, 1.0, 0.9990, 1.0123);
+  EXPECT_NEAR(high.first, 1.0 - 0.013, 1e-12);
+  EXPECT_NEAR(high.second, 1.0 + 0.013, 1e-12);
+  const auto low = rounded_color_range(Quantity::density, true, 1000.0, 990.0, 1002.0);
+  EXPECT_NEAR(low.first, 990.0, 1e-9);
+  EXPECT_NEAR(low.second, 1010.0, 1e-9);
+  EXPECT_EQ(saturated(linear_values(990.0, 1002.0), low), 0.0);
+}
+
+// Plain ranges round each end outward on its own side: values mirrored about 0 give the
+// mirrored range (to 1e-15 of the span, the roundings' ulp), here [-0.0100, -0.0010].
+TEST(RoundedColorRange, PlainRangesMirrorWithTheirValues) {
+  const auto up = rounded_color_range(Quantity::custom, false, 1.0, 0.00101, 0.00999);
+  const auto down = rounded_color_range(Quantity::custom, false, 1.0, -0.00999, -0.00101);
+  EXPECT_NEAR(down.first, -up.second, 1e-15);
+  EXPECT_NEAR(down.second, -up.first, 1e-15);
+  EXPECT_NEAR(down.first, -0.0100, 1e-15);
+}
+
+// A symmetric range (vorticity always; density and custom when asked) reaches the larger
+// excursion from its centre on either side: every value between the 1st and 99th percentiles
+// (with their 5 % margin: all values of a linear profile) is inside, skewed low as well as
+// high, and mirrored values give the mirrored range. Vorticity -3 .. 1: [-3.2, 3.2].
+TEST(AutoColorRange, SymmetricRangesHoldTheValuesOnBothSides) {
+  const std::vector<double> low = linear_values(-3.0, 1.0);
+  const auto omega = auto_color_range(low, auto_input(Quantity::vorticity));
+  EXPECT_NEAR(omega.first, -3.2, 1e-12);
+  EXPECT_NEAR(omega.second, 3.2, 1e-12);
+  EXPECT_EQ(saturated(low, omega), 0.0);
+  const auto omega_up = auto_color_range(mirrored(low), auto_input(Quantity::vorticity));
+  EXPECT_NEAR(omega_up.first, -omega.second, 1e-12);
+  EXPECT_NEAR(omega_up.second, -omega.first, 1e-12);
+  // Density about rho0 (a NaN centre: the rest density), 990 .. 1002 and its mirror.
+  for (const bool skewed_low : {true, false}) {
+    AutoRangeInput in = auto_input(Quantity::density);
+    in.symmetric = true;
+    in.centre = std::numeric_limits<double>::quiet_NaN();
+    in.rest_density = 1000.0;
+    const std::vector<double> values =
+        skewed_low ? linear_values(990.0, 1002.0) : mirrored(linear_values(990.0, 1002.0), 1000.0);
+    const auto range = auto_color_range(values, in);
+    EXPECT_NEAR(range.first + range.second, 2000.0, 1e-9) << skewed_low;
+    EXPECT_EQ(saturated(values, range), 0.0) << skewed_low;
+    EXPECT_LT(range.second - range.first, 1.2 * 2.0 * 10.0) << skewed_low;  // not stretched
+  }
+  // Custom values about a given centre 2: {1, 2, 2.5} (the plain extremes) and its mirror.
+  AutoRangeInput in = auto_input(Quantity::custom);
+  in.symmetric = true;
+  in.centre = 2.0;
+  for (const std::vector<double>& values :
+       {std::vector<double>{1.0, 2.0, 2.5}, std::vector<double>{3.0, 2.0, 1.5}}) {
+    const auto range = auto_color_range(values, in);
+    EXPECT_DOUBLE_EQ(range.first, 1.0);
+    EXPECT_DOUBLE_EQ(range.second, 3.0);
+  }
+}
+
+// The flow's predicted variation widens a plain range on both sides of its centre: a
+// uniform density (M = 0.1) gets rho0 (1 -/+ M^2) = [0.99, 1.01]; values all above rho0
+// (1 .. 1.05) keep the floor's low end 0.99, values all below (0.95 .. 1) its high end 1.01.
+// Tolerance 1e-12: two-digit roundings.
+TEST(AutoColorRange, PredictedVariationWidensBothSides) {
+  const AutoRangeInput in = auto_input(Quantity::density, 1.0, 10.0);
+  const auto uniform = auto_color_range(std::vector<double>(100, 1.0), in);
+  EXPECT_NEAR(uniform.first, 0.99, 1e-12);
+  EXPECT_NEAR(uniform.second, 1.01, 1e-12);
+  const auto above = auto_color_range(linear_values(1.0, 1.05), in);
+  EXPECT_NEAR(above.first, 0.99, 1e-12);
+  EXPECT_GE(above.second, 1.05);
+  const auto below = auto_color_range(linear_values(0.95, 1.0), in);
+  EXPECT_NEAR(below.second, 1.01, 1e-12);
+  EXPECT_LE(below.first, 0.95);
+}
+
+// Robust on both sides: one particle of 1000 far below the others (a splash into a low
+// pressure) stretches the range no more than one far above does (OneOutlierDoesNotStretch-
+// TheRange); the ends stay within 0.2 of the bulk's [0, 1].
+TEST(AutoColorRange, OneLowOutlierDoesNotStretchTheRange) {
+  std::vector<double> values = linear_values(0.0, 1.0, 1000);
+  values.push_back(-100.0);
+  const auto [lo, hi] = auto_color_range(values, auto_input(Quantity::pressure));
+  EXPECT_GT(lo, -0.2);
+  EXPECT_LT(hi, 1.2);
+}
+
 }  // namespace
 }  // namespace sph::render
