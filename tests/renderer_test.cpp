@@ -117,6 +117,70 @@ TEST(Renderer, LinearFieldIsTheColormapGradient) {
   EXPECT_GT(distinct_colours(crop(image, rect)), 150u);
 }
 
+// The field is the SPH interpolant sum_j V_j A_j W / sum_j V_j W with each particle's own
+// volume V_j = m_j / rho_j (Monaghan 1992 section 2.1, Shepard-normalised). Two fluids side
+// by side on one lattice (rho = 1 for x < 1/2, 3 beyond, masses rho dx^2: equal volumes),
+// A = 0 in the light one and 1 in the heavy one: each pixel of every 16th row, sums at every
+// pixel centre, must show the map's colour of that interpolant, evaluated here in double
+// precision, within 2 units of 255 per channel (float sums, the 8-bit boundary; measured 0),
+// farther than 2h + dx from the open x edges. At the interface it is 1/2 by the mirror
+// symmetry of equal volumes; weighing by mass, 3/4 (viridis's colours at 1/2 and 3/4 differ
+// by 59 units in the red channel).
+TEST(Renderer, FieldOfTwoFluidsIsTheVolumeWeightedInterpolant) {
+  Lattice l = square_lattice(32, 32);
+  Particles& p = l.particles;
+  std::vector<double> a(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.density[i] = p.x[i] < 0.5 ? 1.0 : 3.0;
+    p.mass[i] = p.density[i] * l.dx * l.dx;
+    a[i] = p.x[i] < 0.5 ? 0.0 : 1.0;
+  }
+  RenderSettings s = bare_custom_settings();
+  s.width = 256;
+  s.height = 256;
+  s.colormap = "viridis";
+  s.field_subsampling = 1;
+  Renderer r(s);
+  FrameInput f = input_of(l, a);
+  f.periodic_x = false;  // the step is not periodic; keep y periodic
+  const Image image = r.render(f);
+  const PixelRect rect = *r.field_rect();
+  const double h = l.smoothing_length;
+  // Monaghan's cubic spline (METHOD.md "Kernel"), sigma = 10 / (7 pi) / h^2.
+  auto kernel = [h](double dist) {
+    const double q = dist / h, t = std::max(2.0 - q, 0.0);
+    const double shape = q <= 1.0 ? 1.0 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * t * t * t;
+    return 10.0 / (7.0 * std::numbers::pi) / (h * h) * shape;
+  };
+  auto interpolant = [&](double x, double y) {
+    double sum_a = 0.0, sum_w = 0.0;
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      const double dy = std::remainder(y - p.y[j], l.height);  // periodic y
+      const double w = p.mass[j] / p.density[j] * kernel(std::hypot(x - p.x[j], dy));
+      sum_a += w * a[j];
+      sum_w += w;
+    }
+    return sum_a / sum_w;
+  };
+  ASSERT_NEAR(interpolant(0.5, 0.5 * l.dx), 0.5, 1e-12);
+  const Colormap& map = find_colormap("viridis");
+  int worst = 0, checked = 0;
+  for (int py = 0; py < rect.height; py += 16) {
+    const double y = l.height - (py + 0.5) * l.height / rect.height;
+    for (int px = 0; px < rect.width; ++px) {
+      const double x = (px + 0.5) * l.width / rect.width;
+      if (x < 2.0 * h + l.dx || x > l.width - 2.0 * h - l.dx) continue;
+      const Rgb8 expected = map.sample_rgb8(interpolant(x, y));
+      worst =
+          std::max(worst, max_channel_difference(image.pixel(rect.x + px, rect.y + py), expected));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 150 * rect.height / 16);
+  EXPECT_LE(worst, 2);
+  RecordProperty("worst_channel_error", worst);
+}
+
 // A uniform state is one flat colour everywhere, periodic edges included; with the default
 // diverging map and the range chosen about rho0, that colour is the map's centre.
 // (40 x 40 particles in 256 px: point sprites; 6 x 6 in 512 px: 2h = 200 px, quads.)
