@@ -9,6 +9,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "io/checkpoint.hpp"
 #include "io/diagnostics_csv.hpp"
@@ -100,6 +103,84 @@ TEST(Checkpoint, RoundTripKeepsEveryField) {
   EXPECT_EQ(d.outputs.vtk[2].step, 20);
   // The same state encodes to the same bytes.
   EXPECT_EQ(encode_checkpoint(d), bytes);
+}
+
+/// The double fields of Diagnostics (its other two are the step and the violation count).
+constexpr double Diagnostics::*kDiagnosticsFields[] = {&Diagnostics::time,
+                                                       &Diagnostics::dt,
+                                                       &Diagnostics::kinetic_energy,
+                                                       &Diagnostics::internal_energy,
+                                                       &Diagnostics::dissipated_energy,
+                                                       &Diagnostics::total_energy,
+                                                       &Diagnostics::momentum_x,
+                                                       &Diagnostics::momentum_y,
+                                                       &Diagnostics::density_min,
+                                                       &Diagnostics::density_max,
+                                                       &Diagnostics::density_mean,
+                                                       &Diagnostics::max_speed,
+                                                       &Diagnostics::wall_energy,
+                                                       &Diagnostics::gravity_energy};
+
+/// Every field of two Diagnostics, bit for bit (the checkpoint's initial diagnostics).
+void expect_same_diagnostics(const Diagnostics& a, const Diagnostics& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.dt_force_violations, b.dt_force_violations);
+  for (std::size_t k = 0; k < std::size(kDiagnosticsFields); ++k)
+    EXPECT_EQ(a.*kDiagnosticsFields[k], b.*kDiagnosticsFields[k]) << "diagnostics field " << k;
+}
+
+// A resumed run continues bit for bit only if every field comes back as it was written:
+// each particle array (for_each_particle_field, every particle its own value), every
+// counter and energy of the state, the initial diagnostics, the settings and the outputs,
+// compared exactly (a checkpoint stores the bits).
+TEST(Checkpoint, RoundTripKeepsEveryFieldOfEveryKind) {
+  Checkpoint c = sample();
+  Particles& p = c.state.particles;
+  double offset = 0.0;
+  for_each_particle_field([&](const auto& field) {
+    auto& values = p.*field.member;
+    using Element = typename std::decay_t<decltype(field)>::Element;
+    if constexpr (std::is_same_v<Element, double>) {
+      for (double& v : values)  // a value per particle and field, none repeated (a valid state)
+        v += (offset += 1e-7) * (v != 0.0 ? v : 1.0);
+    }
+  });
+  c.initial.dt_force_violations = 3;  // a step-0 row (step 0, time 0), as a run writes
+  for (std::size_t k = 1; k < std::size(kDiagnosticsFields); ++k)  // [0] is the time, 0
+    c.initial.*kDiagnosticsFields[k] = 1.5 + static_cast<double>(k);
+  const Checkpoint d = decode_checkpoint(encode_checkpoint(c), "x");
+  for_each_particle_field([&](const auto& field) {
+    EXPECT_EQ(d.state.particles.*field.member, p.*field.member) << field.name;
+  });
+  const SimulationState &s = c.state, &t = d.state;
+  EXPECT_EQ(t.time, s.time);
+  EXPECT_EQ(t.steps, s.steps);
+  EXPECT_EQ(t.last_dt, s.last_dt);
+  EXPECT_EQ(t.dissipated_energy, s.dissipated_energy);
+  EXPECT_EQ(t.heating_rate, s.heating_rate);
+  EXPECT_EQ(t.force_evaluations, s.force_evaluations);
+  EXPECT_EQ(t.last_force_violations, s.last_force_violations);
+  EXPECT_EQ(t.steps_with_violations, s.steps_with_violations);
+  expect_same_diagnostics(d.initial, c.initial);
+  EXPECT_EQ(d.momentum_scale, c.momentum_scale);
+  EXPECT_EQ(d.wall_seconds, c.wall_seconds);
+  EXPECT_EQ(d.settings.render, c.settings.render);
+  EXPECT_EQ(d.settings.max_steps, c.settings.max_steps);
+  EXPECT_EQ(d.settings.checkpoint_every, c.settings.checkpoint_every);
+  EXPECT_EQ(d.settings.vtk_every, c.settings.vtk_every);
+  EXPECT_EQ(d.outputs.csv_rows, c.outputs.csv_rows);
+  EXPECT_EQ(d.outputs.last_csv_step, c.outputs.last_csv_step);
+  EXPECT_EQ(d.outputs.frames, c.outputs.frames);
+  EXPECT_EQ(d.outputs.frame_schedule, c.outputs.frame_schedule);
+  EXPECT_EQ(d.outputs.last_frame_time, c.outputs.last_frame_time);
+  EXPECT_EQ(d.outputs.has_color_range, c.outputs.has_color_range);
+  EXPECT_EQ(d.outputs.color_min, c.outputs.color_min);
+  EXPECT_EQ(d.outputs.color_max, c.outputs.color_max);
+  ASSERT_EQ(d.outputs.vtk.size(), c.outputs.vtk.size());
+  for (std::size_t k = 0; k < c.outputs.vtk.size(); ++k) {
+    EXPECT_EQ(d.outputs.vtk[k].step, c.outputs.vtk[k].step);
+    EXPECT_EQ(d.outputs.vtk[k].time, c.outputs.vtk[k].time);
+  }
 }
 
 std::string refusal(const std::string& bytes) {
@@ -217,6 +298,60 @@ TEST(DiagnosticsCsvResume, KeepsTheCheckpointsRowsAndDropsTheRest) {
   const std::string text = read_text(path);
   EXPECT_EQ(text.substr(0, text.rfind("\n3,")), full.substr(0, full.find("\n3,")));
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5);  // header + steps 0..3
+}
+
+// Each CSV column holds the Diagnostics field its header names: a row of distinct values
+// read back by header name gives every field exactly (std::to_chars' shortest text reads
+// back to the same double), so a swapped or shifted column shows.
+TEST(DiagnosticsCsv, EveryColumnIsTheFieldItsHeaderNames) {
+  const fs::path path = scratch("columns.csv");
+  Diagnostics d;
+  d.step = 7;
+  d.dt_force_violations = 11;
+  const std::pair<const char*, double Diagnostics::*> columns[] = {
+      {"time", &Diagnostics::time},
+      {"dt", &Diagnostics::dt},
+      {"kinetic_energy", &Diagnostics::kinetic_energy},
+      {"internal_energy", &Diagnostics::internal_energy},
+      {"dissipated_energy", &Diagnostics::dissipated_energy},
+      {"total_energy", &Diagnostics::total_energy},
+      {"momentum_x", &Diagnostics::momentum_x},
+      {"momentum_y", &Diagnostics::momentum_y},
+      {"density_min", &Diagnostics::density_min},
+      {"density_max", &Diagnostics::density_max},
+      {"density_mean", &Diagnostics::density_mean},
+      {"max_speed", &Diagnostics::max_speed},
+      {"wall_energy", &Diagnostics::wall_energy},
+      {"gravity_energy", &Diagnostics::gravity_energy}};
+  for (std::size_t k = 0; k < std::size(columns); ++k)
+    d.*columns[k].second = 0.1 + static_cast<double>(k) / 3.0;
+  {
+    DiagnosticsCsv csv(path);
+    csv.write(d);
+  }
+  std::istringstream text(read_text(path));
+  std::string header, row;
+  ASSERT_TRUE(std::getline(text, header));
+  ASSERT_TRUE(std::getline(text, row));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');)
+      cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> names = split(header), cells = split(row);
+  ASSERT_EQ(cells.size(), names.size());
+  auto cell = [&](const std::string& name) -> std::string {
+    const auto at = std::find(names.begin(), names.end(), name);
+    if (at == names.end()) return "missing";
+    return cells[static_cast<std::size_t>(at - names.begin())];
+  };
+  EXPECT_EQ(cell("step"), "7");
+  EXPECT_EQ(cell("dt_force_violations"), "11");
+  for (const auto& [name, field] : columns)
+    EXPECT_EQ(std::strtod(cell(name).c_str(), nullptr), d.*field) << name;
+  EXPECT_EQ(names.size(), std::size(columns) + 2);  // no column without its field
 }
 
 }  // namespace
