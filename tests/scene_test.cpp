@@ -5,6 +5,7 @@
 #include "scene/scene.hpp"
 
 #include "shipped_scenes.hpp"
+#include "sph/eos.hpp"
 #include "sph/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -341,6 +342,23 @@ TEST(Defaults, AreTheDocumentedOnes) {
   EXPECT_EQ(scene.output.colormap, "auto");
   EXPECT_FALSE(scene.output.video);
   EXPECT_EQ(scene.output.video_name, "empty_scene.mp4");
+}
+
+// The default background pressure is the fluid's own pressure at rest, p(rho0) (docs/
+// NUMERICS.md "Background pressure and the lattice"): c^2 rho0 / gamma for (S-15), which the
+// scenes above check only at gamma = 1 and rho0 = 1, and 0 for (S-16). Here an isothermal
+// fluid of gamma = 2, rho0 = 1000, c = 3 (4500) and a Tait one: equal to the equation of
+// state's pressure to 1e-12 relative (one product and one quotient).
+TEST(Defaults, BackgroundPressureIsThePressureAtRest) {
+  for (const std::string eos : {"isothermal", "tait"}) {
+    const Scene scene = sph::scene::load_scene(write_file(
+        "pressure_at_rest_" + eos + ".toml",
+        "[fluid]\neos = \"" + eos + "\"\nrest_density = 1000.0\nsound_speed = 3.0\ngamma = 2.0\n"));
+    const sph::FluidParams& f = scene.sim.fluid;
+    const double at_rest = sph::EquationOfStateModel(f).pressure(f.rest_density);
+    EXPECT_NEAR(f.background_pressure, at_rest, 1e-12 * 4500.0) << eos;
+    EXPECT_NEAR(f.background_pressure, eos == "tait" ? 0.0 : 4500.0, 1e-9) << eos;
+  }
 }
 
 TEST(Defaults, IntegersAreAcceptedForFloats) {
