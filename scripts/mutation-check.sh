@@ -41,13 +41,16 @@ plan() {  # TREE
   python3 - "$list" "$1" "$quick" "$only" <<'EOF'
 import sys
 path, tree, quick, only = sys.argv[1], sys.argv[2], sys.argv[3] == "1", sys.argv[4]
-targets, quick_names, mutations, errors = [], set(), [], []
+targets, quick_targets, quick_names, mutations, errors = [], [], set(), [], []
 for number, line in enumerate(open(path), 1):
     line = line.rstrip("\n")
     if not line.strip() or line.lstrip().startswith("#"):
         continue
     if line.startswith("targets "):
         targets += line.split()[1:]
+        continue
+    if line.startswith("quick-targets "):
+        quick_targets += line.split()[1:]
         continue
     if line.startswith("quick "):
         quick_names.add(line.split()[1])
@@ -82,10 +85,12 @@ if only and only not in {m[0] for m in mutations}:
     errors.append(f"{path}: no mutation named {only}")
 if not targets:
     errors.append(f"{path}: no 'targets' line")
+if quick_names and not quick_targets:
+    errors.append(f"{path}: no 'quick-targets' line for the quick mutations")
 if errors:
     print("\n".join("mutation-check: ERROR: " + e for e in errors), file=sys.stderr)
     sys.exit(2)
-print("targets\t" + " ".join(targets))
+print("targets\t" + " ".join(quick_targets if quick else targets))
 for m in mutations:
     if (quick and m[0] not in quick_names) or (only and m[0] != only):
         continue
@@ -104,6 +109,14 @@ scratch=${MUTATION_DIR:-${TMPDIR:-/tmp}/sph-mutation-${USER:-$(id -un)}}
 jobs=${JOBS:-$(nproc)}
 tree=$scratch/tree
 build=$scratch/build
+# --quick builds only the quick-targets, in a build of its own without the renderer and the
+# AVX2 and AVX-512 copies of the pair sweeps (the tests it runs take the baseline copy), so
+# that scripts/test.sh can afford it: about a minute and a half on 2 cores.
+build_options=()
+if [[ $quick -eq 1 ]]; then
+  build=$scratch/build-quick
+  build_options=(-DSPH_BUILD_RENDER=OFF -DSPH_AVX2=OFF -DSPH_AVX512=OFF)
+fi
 
 # The scratch copy: the working tree's tracked and untracked, not ignored, files. A file is
 # rewritten only where its content differs (so it gets a new time stamp and is rebuilt,
@@ -154,7 +167,7 @@ build_and_test() {  # REGEX LOG: 0 when the tests pass, 1 when one fails, 3 when
 
 echo "mutation-check: scratch copy $tree, build $build"
 cmake -S "$tree" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSPH_BUILD_TESTS=ON \
-  -DSPH_BUILD_BENCH=OFF -DSPH_WERROR=OFF > "$scratch/configure.log" 2>&1 || {
+  -DSPH_BUILD_BENCH=OFF -DSPH_WERROR=OFF "${build_options[@]}" > "$scratch/configure.log" 2>&1 || {
   cat "$scratch/configure.log"; exit 2; }
 
 # The unmutated copy must pass every regex of the plan.

@@ -26,6 +26,12 @@ scripts/build.sh -DSPH_BUILD_TESTS=ON -DSPH_BUILD_BENCH=ON
 phase release tests
 (cd build && ctest --output-on-failure -j "$JOBS" --timeout 900)
 
+# The quick subset of the mutation check (scripts/mutations.txt's "quick" entries, each put
+# into a scratch copy that builds only its tests; about two minutes): each must be caught.
+# scripts/validate.sh runs the whole list.
+phase mutation check, quick subset
+MUTATION_DIR=build/mutation-quick scripts/mutation-check.sh --quick
+
 # The validation experiments in their short form (small resolutions, no PySPH; a few
 # minutes): every chart and table of docs/VALIDATION.md is regenerated, into build/.
 phase validation, short form

@@ -5,12 +5,16 @@
 # by hand. See scripts/validation/ (validate.py runs, plots.py charts, report.py writes).
 #
 # Usage: scripts/validate.sh [--quick] [--out DIR] [--jobs N] [--no-pysph] [--no-install]
+#                            [--no-mutations]
 #   --quick       small resolutions, a few minutes; writes to $BUILD_DIR/validation-quick
 #                 (not docs/) and skips PySPH, so scripts/test.sh can run it
 #   --out DIR     write DIR/VALIDATION.md and DIR/validation/ (default: docs)
 #   --jobs N      runs at a time, one thread each (default: nproc)
 #   --no-pysph    do not run PySPH side by side (the charts then say so)
 #   --no-install  do not call scripts/install-deps.sh --validation
+#   --no-mutations  do not run the full mutation check after the experiments (the full
+#                 run does: scripts/mutation-check.sh, one rebuild per entry of
+#                 scripts/mutations.txt, about 40 minutes; --quick never does)
 # Environment: BUILD_DIR (default build/) holds src/app/sph-render; it is built (Release)
 # if missing. Full run: ~30 min on 2 cores.
 # Exit 1 (after the report is written) when a run that must complete did not: any run of
@@ -20,7 +24,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build}"
-QUICK=0; OUT=""; JOBS="$(nproc)"; PYSPH=yes; INSTALL=1
+QUICK=0; OUT=""; JOBS="$(nproc)"; PYSPH=yes; INSTALL=1; MUTATIONS=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) QUICK=1 ;;
@@ -28,13 +32,14 @@ while [ $# -gt 0 ]; do
     --jobs) JOBS="$2"; shift ;;
     --no-pysph) PYSPH=no ;;
     --no-install) INSTALL=0 ;;
-    -h | --help) sed -n '2,21p' "$0"; exit 0 ;;
+    --no-mutations) MUTATIONS=0 ;;
+    -h | --help) sed -n '2,25p' "$0"; exit 0 ;;
     *) echo "validate.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
 done
 if [ "$QUICK" -eq 1 ]; then
-  OUT="${OUT:-$BUILD_DIR/validation-quick}"; PYSPH=no; MODE=(--quick); INSTALL=0
+  OUT="${OUT:-$BUILD_DIR/validation-quick}"; PYSPH=no; MODE=(--quick); INSTALL=0; MUTATIONS=0
   WORK="$BUILD_DIR/validation-runs-quick"
 else
   OUT="${OUT:-docs}"; MODE=()
@@ -51,4 +56,11 @@ cmake --build "$BUILD_DIR" --target sph-render -j "$(nproc)"
 rm -rf "$WORK"
 ARGS=("${MODE[@]}" --binary "$BIN" --out "$OUT" --workdir "$WORK" --jobs "$JOBS" --pysph "$PYSPH"
       --command "scripts/validate.sh${MODE:+ --quick}")
-exec /usr/bin/python3 scripts/validation/validate.py "${ARGS[@]}"
+status=0
+/usr/bin/python3 scripts/validation/validate.py "${ARGS[@]}" || status=$?
+# The full mutation check: every entry of scripts/mutations.txt must be caught by its tests
+# (scripts/test.sh runs the names check and the quick subset only).
+if [ "$MUTATIONS" -eq 1 ]; then
+  scripts/mutation-check.sh || status=1
+fi
+exit "$status"
