@@ -106,6 +106,8 @@ if [[ $names_only -eq 1 ]]; then
 fi
 
 scratch=${MUTATION_DIR:-${TMPDIR:-/tmp}/sph-mutation-${USER:-$(id -un)}}
+mkdir -p "$scratch"
+scratch=$(cd "$scratch" && pwd)  # absolute: the builds and tests below run in other folders
 jobs=${JOBS:-$(nproc)}
 tree=$scratch/tree
 build=$scratch/build
