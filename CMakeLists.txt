@@ -40,6 +40,8 @@ if(SPH_SANITIZE)
 endif()
 
 if(SPH_BUILD_FUZZ)
+  # As the sanitized build: -O1 with line tables (the pair sweeps at -O2, src/sph).
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SPH_BUILD_FUZZ needs clang++ (libFuzzer): configure with CXX=clang++, "
                         "as scripts/fuzz.sh does")

@@ -112,12 +112,13 @@ jobs=${JOBS:-$(nproc)}
 tree=$scratch/tree
 build=$scratch/build
 # --quick builds only the quick-targets, in a build of its own without the renderer and the
-# AVX2 and AVX-512 copies of the pair sweeps (the tests it runs take the baseline copy), so
-# that scripts/test.sh can afford it: about a minute and a half on 2 cores.
+# AVX2 and AVX-512 copies of the pair sweeps (the tests it runs take the baseline copy), at
+# -O1 (its tests run in a second either way), so that scripts/test.sh can afford it.
 build_options=()
 if [[ $quick -eq 1 ]]; then
   build=$scratch/build-quick
-  build_options=(-DSPH_BUILD_RENDER=OFF -DSPH_AVX2=OFF -DSPH_AVX512=OFF)
+  build_options=(-DSPH_BUILD_RENDER=OFF -DSPH_AVX2=OFF -DSPH_AVX512=OFF
+                 "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG")
 fi
 
 # The scratch copy: the working tree's tracked and untracked, not ignored, files. A file is

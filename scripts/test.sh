@@ -9,6 +9,10 @@
 # build 744 s, its tests 262 s, fuzzing 282 s; the sanitized build's pair_sweeps_baseline.cpp
 # took 327 CPU seconds of it, 86 since its UBSan pointer checks are left out: see
 # src/sph/CMakeLists.txt).
+# 2026-12-25, same machine, fresh clone: 21.7 min in all (release build 300 s, its tests 103 s,
+# mutation quick subset 135 s, validation 42 s, benchmarks 5 s, sanitized build 306 s, its
+# tests 216 s, fuzzing 194 s), before the quick subset and the fuzz build went to -O1 (55 s
+# and about 45 s less).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +31,7 @@ phase release tests
 (cd build && ctest --output-on-failure -j "$JOBS" --timeout 900)
 
 # The quick subset of the mutation check (scripts/mutations.txt's "quick" entries, each put
-# into a scratch copy that builds only its tests; about two minutes): each must be caught.
+# into a scratch copy that builds only its tests; about a minute): each must be caught.
 # scripts/validate.sh runs the whole list.
 phase mutation check, quick subset
 MUTATION_DIR=build/mutation-quick scripts/mutation-check.sh --quick
