@@ -3,7 +3,7 @@
 # the tests (warnings as errors), checks formatting, and runs the whole test suite three
 # ways: the release build; the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
 # (+ LeakSanitizer; the `sanitize` preset's build, in build-sanitize); and a minute of the
-# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 to 30 minutes on 2 cores (19 min
+# scene fuzzer (scripts/fuzz.sh, clang++, build-fuzz). About 20 minutes on 2 cores (19 min
 # 40 s on a fresh clone on an Intel Xeon; 28.7 min on a fresh clone on an AMD EPYC, Zen 5,
 # 2026-12-24: release build 281 s, its tests 106 s, validation 43 s, benchmarks 5 s, sanitized
 # build 744 s, its tests 262 s, fuzzing 282 s; the sanitized build's pair_sweeps_baseline.cpp
@@ -12,7 +12,9 @@
 # 2026-12-25, same machine, fresh clone: 21.7 min in all (release build 300 s, its tests 103 s,
 # mutation quick subset 135 s, validation 42 s, benchmarks 5 s, sanitized build 306 s, its
 # tests 216 s, fuzzing 194 s), before the quick subset and the fuzz build went to -O1 (55 s
-# and about 45 s less).
+# and about 45 s less); then 19.0 min (release build 279 s, its tests 93 s, mutation quick
+# subset 53 s, validation 40 s, benchmarks 5 s, sanitized build 297 s, its tests 224 s,
+# fuzzing 145 s).
 # Usage: scripts/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
